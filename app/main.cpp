@@ -1,0 +1,295 @@
+// The facet command line (SPEC §2): render, info, bench. Built only on the public API.
+// Exit codes: 0 success; 2 bad usage or bad input ("error: FILE[:LINE]: ..."); 1 anything else.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/core.h>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "facet/facet.h"
+#include "facet/image_file.h"
+
+namespace {
+
+constexpr const char* kDemoInput = "demo";
+
+// Options shared by render and bench: each overrides the scene file when given.
+struct RenderFlags {
+  std::string input;
+  std::optional<std::string> size, filter, shadows, cull, backend, camera_pos, look_at, up;
+  std::optional<int> msaa, ssaa, anisotropy, shadow_map_size, threads;
+  std::optional<float> fov, exposure;
+  bool strict = false;
+  facet::Limits limits;
+};
+
+void add_render_flags(CLI::App& app, RenderFlags& f) {
+  app.add_option("INPUT", f.input, "scene (.json), model (.obj), or \"demo\" for the built-in scene")
+      ->required();
+  app.add_option("--size", f.size, "image size WxH");
+  app.add_option("--msaa", f.msaa, "MSAA samples per pixel: 1, 2, 4 or 8");
+  app.add_option("--ssaa", f.ssaa, "supersampling: N×N shaded samples per pixel");
+  app.add_option("--filter", f.filter, "texture filter: nearest, bilinear, trilinear, anisotropic");
+  app.add_option("--anisotropy", f.anisotropy, "maximum anisotropy for the anisotropic filter (1..16)");
+  app.add_option("--shadows", f.shadows, "shadows: off, map, ray");
+  app.add_option("--shadow-map-size", f.shadow_map_size, "shadow map size in texels");
+  app.add_option("--cull", f.cull, "face culling: back, front, none");
+  app.add_option("--threads", f.threads, "worker threads (0 = all cores)");
+  app.add_option("--backend", f.backend, "cpu or cuda");
+  app.add_option("--camera-pos", f.camera_pos, "camera position x,y,z");
+  app.add_option("--look-at", f.look_at, "camera target x,y,z");
+  app.add_option("--up", f.up, "camera up vector x,y,z");
+  app.add_option("--fov", f.fov, "vertical field of view in degrees");
+  app.add_option("--exposure", f.exposure, "exposure multiplier before the sRGB encode");
+  app.add_flag("--strict", f.strict, "treat every warning as an error (exit 2)");
+  app.add_option("--max-file-size", f.limits.max_file_bytes, "limit: bytes per input file")
+      ->capture_default_str();
+  app.add_option("--max-triangles", f.limits.max_triangles, "limit: triangles in the scene")
+      ->capture_default_str();
+  app.add_option("--max-texture-size", f.limits.max_texture_dimension,
+                 "limit: texture width or height")
+      ->capture_default_str();
+  app.add_option("--max-texture-memory", f.limits.max_texture_bytes_total,
+                 "limit: bytes of decoded textures in total")
+      ->capture_default_str();
+  app.add_option("--max-image-size", f.limits.max_output_dimension,
+                 "limit: output width or height")
+      ->capture_default_str();
+  app.add_option("--max-samples", f.limits.max_samples_per_pixel,
+                 "limit: samples per pixel (msaa × ssaa²)")
+      ->capture_default_str();
+}
+
+facet::Vec3 parse_vec3(const std::string& text, const char* flag) {
+  facet::Vec3 v;
+  char extra;
+  if (std::sscanf(text.c_str(), "%f,%f,%f%c", &v[0], &v[1], &v[2], &extra) != 3)
+    throw facet::InputError(std::string(flag) + " expects x,y,z, not \"" + text + "\"");
+  return v;
+}
+
+template <typename Enum>
+Enum parse_choice(const std::string& text, const char* flag,
+                  std::initializer_list<std::pair<const char*, Enum>> names) {
+  std::string list;
+  for (const auto& [name, value] : names) {
+    if (text == name) return value;
+    list += std::string(list.empty() ? "" : ", ") + name;
+  }
+  throw facet::InputError(std::string(flag) + " must be one of " + list + ", not \"" + text + "\"");
+}
+
+facet::Scene load_scene(const RenderFlags& f) {
+  facet::LoadOptions load;
+  load.limits = f.limits;
+  load.strict = f.strict;
+  facet::Scene scene = f.input == kDemoInput && !std::filesystem::exists(f.input)
+                           ? facet::Scene::demo()
+                           : facet::Scene::load(f.input, load);
+  for (const std::string& warning : scene.info().warnings)
+    fmt::print(stderr, "warning: {}\n", warning);
+
+  facet::RenderOptions& o = scene.options();
+  facet::Camera& c = scene.camera();
+  if (f.size) {
+    int w = 0, h = 0;
+    char extra;
+    if (std::sscanf(f.size->c_str(), "%dx%d%c", &w, &h, &extra) != 2)
+      throw facet::InputError("--size expects WxH, not \"" + *f.size + "\"");
+    o.width = w;
+    o.height = h;
+  }
+  if (f.msaa) o.msaa = *f.msaa;
+  if (f.ssaa) o.ssaa = *f.ssaa;
+  if (f.anisotropy) o.anisotropy = *f.anisotropy;
+  if (f.shadow_map_size) o.shadow_map_size = *f.shadow_map_size;
+  if (f.threads) o.threads = *f.threads;
+  if (f.exposure) o.exposure = *f.exposure;
+  if (f.filter)
+    o.filter = parse_choice<facet::TextureFilter>(
+        *f.filter, "--filter",
+        {{"nearest", facet::TextureFilter::kNearest}, {"bilinear", facet::TextureFilter::kBilinear},
+         {"trilinear", facet::TextureFilter::kTrilinear},
+         {"anisotropic", facet::TextureFilter::kAnisotropic}});
+  if (f.shadows)
+    o.shadows = parse_choice<facet::ShadowMode>(*f.shadows, "--shadows",
+                                                {{"off", facet::ShadowMode::kOff},
+                                                 {"map", facet::ShadowMode::kMap},
+                                                 {"ray", facet::ShadowMode::kRay}});
+  if (f.cull)
+    o.cull = parse_choice<facet::CullMode>(*f.cull, "--cull",
+                                           {{"back", facet::CullMode::kBack},
+                                            {"front", facet::CullMode::kFront},
+                                            {"none", facet::CullMode::kNone}});
+  if (f.backend && parse_choice<int>(*f.backend, "--backend", {{"cpu", 0}, {"cuda", 1}}) == 1)
+    throw facet::InputError("--backend cuda: the CUDA backend is not compiled into this build");
+  if (f.camera_pos) c.position = parse_vec3(*f.camera_pos, "--camera-pos");
+  if (f.look_at) c.look_at = parse_vec3(*f.look_at, "--look-at");
+  if (f.up) c.up = parse_vec3(*f.up, "--up");
+  if (f.fov) {
+    if (!(*f.fov > 0.0f && *f.fov < 180.0f)) throw facet::InputError("--fov must be in (0, 180)");
+    c.fov_y_degrees = *f.fov;
+  }
+  if (o.shadows != facet::ShadowMode::kOff) {
+    // Shadows arrive with the image-quality work; until then say so rather than pretend.
+    fmt::print(stderr, "warning: shadows are not implemented in this version; rendering without\n");
+    o.shadows = facet::ShadowMode::kOff;
+  }
+  return scene;
+}
+
+std::string stats_json(const facet::FrameStats& s, uint64_t peak_rss_kb) {
+  return fmt::format(
+      "{{\"ms\":{{\"vertex\":{:.3f},\"setup\":{:.3f},\"bin\":{:.3f},\"raster\":{:.3f},"
+      "\"shade\":{:.3f},\"resolve\":{:.3f},\"shadow\":{:.3f},\"total\":{:.3f}}},"
+      "\"triangles\":{{\"in\":{},\"after_cull\":{},\"after_clip\":{}}},\"threads\":{},"
+      "\"peak_memory_bytes\":{}}}",
+      s.vertex_ms, s.setup_ms, s.bin_ms, s.raster_ms, s.shade_ms, s.resolve_ms, s.shadow_ms,
+      s.total_ms, s.triangles_in, s.triangles_after_cull, s.triangles_after_clip, s.threads,
+      peak_rss_kb * 1024);
+}
+
+uint64_t peak_rss_kb() {
+  FILE* status = std::fopen("/proc/self/status", "r");
+  if (!status) return 0;
+  char line[256];
+  uint64_t kb = 0;
+  while (std::fgets(line, sizeof line, status))
+    if (std::sscanf(line, "VmHWM: %lu kB", &kb) == 1) break;
+  std::fclose(status);
+  return kb;
+}
+
+int run_render(const RenderFlags& f, const std::string& output, const std::string& depth,
+               const std::string& linear, bool stats) {
+  // Check every output's type before any work, so a bad name writes nothing.
+  facet::check_output_path(output, {".png"});
+  if (!depth.empty()) facet::check_output_path(depth, {".npy", ".pfm"});
+  if (!linear.empty()) facet::check_output_path(linear, {".npy", ".pfm"});
+  facet::Scene scene = load_scene(f);
+  facet::Renderer renderer;
+  facet::Framebuffer frame;
+  facet::FrameStats frame_stats = renderer.render(scene, frame);
+  facet::write_png_rgba(output, frame.width, frame.height, frame.rgba8.data());
+  if (!depth.empty()) facet::write_float_file(depth, frame.width, frame.height, 1, frame.depth.data());
+  if (!linear.empty())
+    facet::write_float_file(linear, frame.width, frame.height, 3, frame.linear.data());
+  if (stats) fmt::print("{}\n", stats_json(frame_stats, peak_rss_kb()));
+  return 0;
+}
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+int run_bench(const RenderFlags& f, int frames, int warmup) {
+  if (frames < 1) throw facet::InputError("--frames must be at least 1");
+  if (warmup < 0) throw facet::InputError("--warmup must be 0 or more");
+  facet::Scene scene = load_scene(f);
+  facet::Renderer renderer;
+  facet::Framebuffer frame;
+  for (int i = 0; i < warmup; ++i) renderer.render(scene, frame);
+  std::vector<double> total, vertex, setup, bin, raster, shade, resolve, shadow;
+  int threads = 1;
+  for (int i = 0; i < frames; ++i) {
+    facet::FrameStats s = renderer.render(scene, frame);
+    total.push_back(s.total_ms);
+    vertex.push_back(s.vertex_ms);
+    setup.push_back(s.setup_ms);
+    bin.push_back(s.bin_ms);
+    raster.push_back(s.raster_ms);
+    shade.push_back(s.shade_ms);
+    resolve.push_back(s.resolve_ms);
+    shadow.push_back(s.shadow_ms);
+    threads = s.threads;
+  }
+  fmt::print(
+      "{{\"frames\":{},\"width\":{},\"height\":{},\"triangles\":{},\"threads\":{},"
+      "\"median_ms\":{:.3f},\"min_ms\":{:.3f},\"stages_median_ms\":{{\"vertex\":{:.3f},"
+      "\"setup\":{:.3f},\"bin\":{:.3f},\"raster\":{:.3f},\"shade\":{:.3f},\"resolve\":{:.3f},"
+      "\"shadow\":{:.3f}}}}}\n",
+      frames, frame.width, frame.height, scene.info().triangles, threads, median(total),
+      *std::min_element(total.begin(), total.end()), median(vertex), median(setup), median(bin),
+      median(raster), median(shade), median(resolve), median(shadow));
+  return 0;
+}
+
+int run_info(const RenderFlags& f) {
+  facet::Scene scene = load_scene(f);
+  facet::SceneInfo info = scene.info();
+  fmt::print("input: {}\n", f.input);
+  fmt::print("triangles: {}\nvertices: {}\nobjects: {}\nmaterials: {}\n", info.triangles,
+             info.vertices, info.objects, info.materials);
+  fmt::print("textures: {}\n", info.textures.size());
+  for (const auto& t : info.textures) fmt::print("  {} ({}x{})\n", t.path, t.width, t.height);
+  fmt::print("bounds: [{:g}, {:g}, {:g}] .. [{:g}, {:g}, {:g}]\n", info.bounds_min[0],
+             info.bounds_min[1], info.bounds_min[2], info.bounds_max[0], info.bounds_max[1],
+             info.bounds_max[2]);
+  fmt::print("warnings: {}\n", info.warnings.size());
+  for (const auto& w : info.warnings) fmt::print("  {}\n", w);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"facet: a software rasterizer (see README.md and SPEC.md)"};
+  app.require_subcommand(0, 1);
+  bool show_version = false;
+  app.add_flag("--version", show_version, "print version, build, SIMD targets and backends");
+
+  RenderFlags render_flags, bench_flags, info_flags;
+  std::string output, depth, linear;
+  bool stats = false;
+  CLI::App* render = app.add_subcommand("render", "render INPUT to a PNG");
+  add_render_flags(*render, render_flags);
+  render->add_option("-o,--output", output, "output PNG")->required();
+  render->add_option("--depth", depth, "also write window depth (.npy or .pfm)");
+  render->add_option("--linear", linear, "also write linear RGB before exposure (.npy or .pfm)");
+  render->add_flag("--stats", stats, "print per-stage times and counts as JSON on stdout");
+
+  int frames = 10, warmup = 2;
+  CLI::App* bench = app.add_subcommand("bench", "time N frames of INPUT; JSON on stdout");
+  add_render_flags(*bench, bench_flags);
+  bench->add_option("--frames", frames, "frames to time")->capture_default_str();
+  bench->add_option("--warmup", warmup, "frames rendered before timing")->capture_default_str();
+
+  CLI::App* info = app.add_subcommand("info", "describe INPUT: counts, textures, bounds, warnings");
+  add_render_flags(*info, info_flags);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+
+  try {
+    if (show_version) {
+      fmt::print("facet {} ({} build)\nSIMD: scalar (no SIMD targets compiled in yet)\n"
+                 "CUDA backend: not compiled in\n",
+                 facet::version(), facet::build_type());
+      return 0;
+    }
+    if (render->parsed()) return run_render(render_flags, output, depth, linear, stats);
+    if (bench->parsed()) return run_bench(bench_flags, frames, warmup);
+    if (info->parsed()) return run_info(info_flags);
+    fmt::print(stderr, "{}", app.help());
+    return 2;
+  } catch (const facet::InputError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 1;
+  }
+}

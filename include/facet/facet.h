@@ -1,0 +1,161 @@
+// facet — a software rasterizer. This is the whole public API: load a scene (a JSON scene
+// file, a bare OBJ model, or the built-in demo), adjust its camera and render options, and
+// render it into colour and depth buffers the caller can see. SPEC.md is the contract for every
+// convention used here (units, colour space, fill rule, depth range).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace facet {
+
+using Vec3 = std::array<float, 3>;
+
+// Bad or over-limit input: a message "FILE[:LINE]: what is wrong" (SPEC §2). The CLI prints it
+// as "error: ..." and exits with code 2.
+class InputError : public std::runtime_error {
+ public:
+  explicit InputError(const std::string& message) : std::runtime_error(message) {}
+  // "FILE:LINE: message"; line 0 leaves the line out, an empty file leaves both out.
+  InputError(const std::string& file, int line, const std::string& message);
+};
+
+// The camera of SPEC §3: OpenGL perspective, right-handed, looking down its -Z.
+struct Camera {
+  Vec3 position{0, 0, 5};
+  Vec3 look_at{0, 0, 0};
+  Vec3 up{0, 1, 0};
+  float fov_y_degrees = 60;
+  float near_plane = 0.1f;
+  float far_plane = 100;
+};
+
+enum class TextureFilter { kNearest, kBilinear, kTrilinear, kAnisotropic };
+enum class CullMode { kBack, kFront, kNone };
+enum class ShadowMode { kOff, kMap, kRay };
+
+// The "image" and "render" blocks of a scene file (SPEC §3), with their defaults.
+struct RenderOptions {
+  int width = 1280;
+  int height = 720;
+  Vec3 background{0, 0, 0};  // linear RGB, resolved like every other sample
+  int msaa = 1;              // 1, 2, 4 or 8 samples per pixel (SPEC §4 positions)
+  int ssaa = 1;              // N: N×N shaded samples per pixel
+  TextureFilter filter = TextureFilter::kTrilinear;
+  int anisotropy = 16;
+  ShadowMode shadows = ShadowMode::kOff;
+  int shadow_map_size = 1024;
+  CullMode cull = CullMode::kBack;
+  int threads = 0;  // 0 = all cores
+  float exposure = 1;
+};
+
+// Input limits of SPEC §2; a file over any of them is an InputError, found before the large
+// allocation it would need.
+struct Limits {
+  uint64_t max_file_bytes = 2ull << 30;
+  uint64_t max_triangles = 8'000'000;
+  int max_texture_dimension = 16384;
+  uint64_t max_texture_bytes_total = 4ull << 30;
+  int max_output_dimension = 16384;
+  int max_samples_per_pixel = 64;
+};
+
+struct LoadOptions {
+  Limits limits;
+  bool strict = false;  // every warning becomes an InputError
+};
+
+// What `facet info` prints about a scene.
+struct SceneInfo {
+  uint64_t triangles = 0;
+  uint64_t vertices = 0;
+  int objects = 0;
+  int materials = 0;
+  struct TextureInfo {
+    std::string path;
+    int width = 0;
+    int height = 0;
+  };
+  std::vector<TextureInfo> textures;
+  Vec3 bounds_min{0, 0, 0};
+  Vec3 bounds_max{0, 0, 0};
+  std::vector<std::string> warnings;  // "FILE[:LINE]: message", in the order raised
+};
+
+class SceneData;
+
+// A loaded scene: geometry, materials, textures, lights, and the camera and options that the
+// scene file gave (or their defaults), which the caller may change before rendering.
+class Scene {
+ public:
+  // Loads a .json scene or a bare .obj model; a bare model gets a camera framing its bounding
+  // sphere and a default light (SPEC §2). Throws InputError.
+  static Scene load(const std::string& path, const LoadOptions& options = {});
+  // The built-in demo scene, generated in code (no files needed).
+  static Scene demo();
+
+  Scene(Scene&&) noexcept;
+  Scene& operator=(Scene&&) noexcept;
+  ~Scene();
+
+  Camera& camera();
+  const Camera& camera() const;
+  RenderOptions& options();
+  const RenderOptions& options() const;
+  SceneInfo info() const;
+
+  const SceneData& data() const { return *data_; }  // for facet's own stages
+
+ private:
+  explicit Scene(std::unique_ptr<SceneData> data);
+  std::unique_ptr<SceneData> data_;
+};
+
+// One rendered frame as the caller sees it; rows top first.
+struct Framebuffer {
+  int width = 0;
+  int height = 0;
+  std::vector<uint8_t> rgba8;  // sRGB, alpha 255: width*height*4
+  std::vector<float> depth;    // window depth of the nearest covered sample, 1 where none
+  std::vector<float> linear;   // linear RGB before exposure and clamp: width*height*3
+};
+
+// Milliseconds spent in each stage of SPEC §6 for one frame, and triangle counts.
+struct FrameStats {
+  double vertex_ms = 0, setup_ms = 0, bin_ms = 0, raster_ms = 0, shade_ms = 0, resolve_ms = 0,
+         shadow_ms = 0, total_ms = 0;
+  uint64_t triangles_in = 0;          // submitted
+  uint64_t triangles_after_cull = 0;  // survived frustum and face culling
+  uint64_t triangles_after_clip = 0;  // rasterized, after near/far/guard-band clipping
+  int threads = 1;
+};
+
+class RendererState;
+
+// Renders scenes. Keeps its working memory between frames, so rendering the same size again
+// allocates nothing new.
+class Renderer {
+ public:
+  Renderer();
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Renders `scene` with its camera and options into `out` (resized as needed).
+  // Throws InputError for options out of range (size, samples, a feature not built here).
+  FrameStats render(const Scene& scene, Framebuffer& out);
+
+ private:
+  std::unique_ptr<RendererState> state_;
+};
+
+// "0.1.0", and the build type ("Release", "Debug").
+const char* version();
+const char* build_type();
+
+}  // namespace facet

@@ -1,0 +1,61 @@
+// The public API of include/facet/facet.h, over the scene and pipeline layers.
+#include <filesystem>
+
+#include "facet/facet.h"
+#include "pipeline/frame.h"
+#include "scene/scene_loader.h"
+
+namespace facet {
+
+Scene::Scene(std::unique_ptr<SceneData> data) : data_(std::move(data)) {}
+Scene::Scene(Scene&&) noexcept = default;
+Scene& Scene::operator=(Scene&&) noexcept = default;
+Scene::~Scene() = default;
+
+Scene Scene::load(const std::string& path, const LoadOptions& options) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (extension == ".json") return Scene(load_scene_file(path, options));
+  if (extension == ".obj") return Scene(load_bare_model(path, options));
+  throw InputError(path, 0, "unknown input type (expected a .json scene or an .obj model)");
+}
+
+Scene Scene::demo() { return Scene(make_demo_scene()); }
+
+Camera& Scene::camera() { return data_->camera; }
+const Camera& Scene::camera() const { return data_->camera; }
+RenderOptions& Scene::options() { return data_->options; }
+const RenderOptions& Scene::options() const { return data_->options; }
+
+SceneInfo Scene::info() const {
+  SceneInfo info;
+  info.triangles = data_->triangle_count();
+  for (const Object& object : data_->objects) info.vertices += object.geometry->positions.size();
+  info.objects = int(data_->objects.size());
+  info.materials = int(data_->materials.size());
+  for (const Texture& texture : data_->textures)
+    info.textures.push_back({texture.path, texture.width(), texture.height()});
+  glm::vec3 lo, hi;
+  data_->world_bounds(lo, hi);
+  info.bounds_min = {lo.x, lo.y, lo.z};
+  info.bounds_max = {hi.x, hi.y, hi.z};
+  info.warnings = data_->warnings;
+  return info;
+}
+
+class RendererState {
+ public:
+  FrameRenderer frame;
+};
+
+Renderer::Renderer() : state_(std::make_unique<RendererState>()) {}
+Renderer::~Renderer() = default;
+
+FrameStats Renderer::render(const Scene& scene, Framebuffer& out) {
+  return state_->frame.render(scene.data(), scene.camera(), scene.options(), out);
+}
+
+const char* version() { return FACET_VERSION; }
+const char* build_type() { return FACET_BUILD_TYPE; }
+
+}  // namespace facet

@@ -1,0 +1,37 @@
+#include "facet/image_file.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "core/diagnostics.h"
+#include "io/image_io.h"
+
+namespace facet {
+
+void check_output_path(const std::string& path, std::initializer_list<const char*> extensions) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  std::string list;
+  for (const char* allowed : extensions) {
+    if (extension == allowed) return;
+    list += std::string(list.empty() ? "" : " or ") + allowed;
+  }
+  throw InputError(path, 0, "unsupported output type (expected " + list + ")");
+}
+
+void write_png_rgba(const std::string& path, int width, int height, const uint8_t* rgba) {
+  Image8 image;
+  image.width = width;
+  image.height = height;
+  image.channels = 4;
+  image.pixels.assign(rgba, rgba + size_t(width) * height * 4);
+  write_png(path, image);
+}
+
+void write_float_file(const std::string& path, int width, int height, int channels,
+                      const float* pixels) {
+  write_float_image(path, width, height, channels, pixels);
+}
+
+}  // namespace facet

@@ -1,0 +1,31 @@
+// Errors and warnings about input, in the one format SPEC §2 fixes:
+//   error: FILE[:LINE]: what is wrong        (exit code 2)
+//   warning: FILE[:LINE]: what is wrong      (exit code 0, or 2 with --strict)
+#pragma once
+
+#include "facet/facet.h"
+#include <string>
+#include <vector>
+
+namespace facet {
+
+// Formats "FILE[:LINE]: message" ("message" alone when no file is at fault).
+std::string locate(const std::string& file, int line, const std::string& message);
+
+// InputError (bad or over-limit input, exit 2) is part of the public API: facet/facet.h.
+
+// Collects the warnings of one load. With strict set, the first warning is thrown as an
+// InputError instead, which is how --strict turns every warning into an error.
+class Diagnostics {
+ public:
+  explicit Diagnostics(bool strict = false) : strict_(strict) {}
+  void warn(const std::string& file, int line, const std::string& message);
+  const std::vector<std::string>& warnings() const { return warnings_; }
+  bool strict() const { return strict_; }
+
+ private:
+  bool strict_;
+  std::vector<std::string> warnings_;  // each already "FILE[:LINE]: message"
+};
+
+}  // namespace facet

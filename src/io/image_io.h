@@ -1,0 +1,50 @@
+// Image files in and out. Decoders: facet's own TGA (tga.cpp), libspng for PNG (png.cpp),
+// stb_image compiled inside facet with facet's limits for JPEG/BMP (stb_image.cpp). Writers
+// go through write_file_atomically, so no output is ever left half-written.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/limits.h"
+
+namespace facet {
+
+// 8-bit image, rows top first (row 0 is the top of the picture as displayed), channels
+// interleaved. channels is 1 (grey), 2 (grey+alpha), 3 (RGB) or 4 (RGBA).
+struct Image8 {
+  int width = 0;
+  int height = 0;
+  int channels = 0;
+  std::vector<uint8_t> pixels;  // width * height * channels
+};
+
+// Decodes a TGA/PNG/JPEG/BMP file, picking the decoder by magic bytes (TGA, which has none,
+// by extension). Throws InputError naming the file for a missing, truncated, corrupt (PNG CRC)
+// or over-limit image (either side > limits.max_texture_dimension, or 0).
+Image8 load_image(const std::string& path, const Limits& limits);
+
+// The decoders, on an image already in memory. `name` is used in error messages.
+Image8 decode_tga(const uint8_t* data, size_t size, const std::string& name, const Limits& limits);
+Image8 decode_png(const uint8_t* data, size_t size, const std::string& name, const Limits& limits);
+Image8 decode_stb(const uint8_t* data, size_t size, const std::string& name, const Limits& limits);
+
+// Writes an 8-bit PNG (1..4 channels) with libspng through a temporary file and rename.
+// Throws std::runtime_error on I/O failure (the temporary is removed).
+void write_png(const std::string& path, const Image8& image);
+
+// Writes a float32 image (rows top first in `pixels`, channels 1 or 3) as .npy (rows top
+// first, shape (H,W) or (H,W,3), little-endian '<f4') or .pfm (rows bottom first, as PFM
+// defines, negative scale = little-endian), chosen by the extension. Throws InputError for
+// another extension, std::runtime_error on I/O failure.
+void write_float_image(const std::string& path, int width, int height, int channels,
+                       const float* pixels);
+
+// Reads a whole file, refusing one over max_bytes. Throws InputError("FILE: cannot open ...").
+std::vector<uint8_t> read_file(const std::string& path, uint64_t max_bytes);
+
+// Writes bytes to `path` via a temporary file in the same folder, fsync and rename.
+void write_file_atomically(const std::string& path, const std::vector<uint8_t>& bytes);
+
+}  // namespace facet

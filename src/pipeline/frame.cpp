@@ -1,0 +1,129 @@
+// The frame: vertex → setup → bin → raster → shade → resolve (SPEC §6), with a timer per stage.
+// Tiles are independent once binned, so raster+shade run tile by tile on a set of worker
+// threads taking tiles from a shared counter; a tile's triangles are always visited in
+// submission order, so the image is the same for every thread count.
+#include "pipeline/frame.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
+#include <string>
+#include <thread>
+
+namespace facet {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double elapsed_ms(Clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
+}
+
+glm::vec3 to_vec3(const Vec3& v) { return {v[0], v[1], v[2]}; }
+
+int worker_count(int requested) {
+  if (requested > 0) return requested;
+  return std::max(1, int(std::thread::hardware_concurrency()));
+}
+
+// Runs work(i) for i in [0, count) on `threads` threads (the caller's among them).
+template <typename Work>
+void parallel_for(int count, int threads, const Work& work) {
+  std::atomic<int> next{0};
+  auto worker = [&] {
+    for (int i = next++; i < count; i = next++) work(i);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min(threads, count); ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& thread : pool) thread.join();
+}
+
+}  // namespace
+
+void validate_options(const RenderOptions& o, const Limits& limits) {
+  auto fail = [](const std::string& message) { throw InputError(message); };
+  if (o.width < 1 || o.height < 1 || o.width > limits.max_output_dimension ||
+      o.height > limits.max_output_dimension)
+    fail("image size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
+         " is outside 1.." + std::to_string(limits.max_output_dimension));
+  if (o.msaa != 1 && o.msaa != 2 && o.msaa != 4 && o.msaa != 8) fail("msaa must be 1, 2, 4 or 8");
+  if (o.ssaa < 1) fail("ssaa must be at least 1");
+  if (o.msaa * o.ssaa * o.ssaa > limits.max_samples_per_pixel)
+    fail("msaa × ssaa² = " + std::to_string(o.msaa * o.ssaa * o.ssaa) + " exceeds " +
+         std::to_string(limits.max_samples_per_pixel) + " samples per pixel");
+  if (int64_t(o.width) * o.ssaa > limits.max_output_dimension ||
+      int64_t(o.height) * o.ssaa > limits.max_output_dimension)
+    fail("the supersampled image would be over " + std::to_string(limits.max_output_dimension) +
+         " pixels on a side");
+  if (o.anisotropy < 1 || o.anisotropy > 16) fail("anisotropy must be in 1..16");
+  if (o.threads < 0) fail("threads must be 0 (all cores) or more");
+  if (!(o.exposure >= 0.0f) || !std::isfinite(o.exposure)) fail("exposure must be finite and >= 0");
+}
+
+FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
+                                 const RenderOptions& options, Framebuffer& out) {
+  validate_options(options, scene.limits);
+  FrameStats stats;
+  stats.threads = worker_count(options.threads);
+  const Clock::time_point frame_start = Clock::now();
+
+  FrameView view;
+  view.width = options.width * options.ssaa;
+  view.height = options.height * options.ssaa;
+  view.samples = options.msaa;
+  view.cull = options.cull;
+  view.eye = to_vec3(camera.position);
+  glm::mat4 view_matrix = glm::lookAt(view.eye, to_vec3(camera.look_at), to_vec3(camera.up));
+  glm::mat4 projection = glm::perspective(glm::radians(camera.fov_y_degrees),
+                                          float(options.width) / float(options.height),
+                                          camera.near_plane, camera.far_plane);
+  view.view_projection = projection * view_matrix;
+
+  Clock::time_point t = Clock::now();
+  run_vertex(scene, view, vertices_, sources_);
+  stats.vertex_ms = elapsed_ms(t);
+  stats.triangles_in = sources_.size();
+
+  t = Clock::now();
+  SetupCounts counts = run_setup(vertices_, sources_, view, triangles_);
+  stats.setup_ms = elapsed_ms(t);
+  stats.triangles_after_cull = counts.after_cull;
+  stats.triangles_after_clip = counts.after_clip;
+
+  t = Clock::now();
+  run_bin(triangles_, view, bins_);
+  stats.bin_ms = elapsed_ms(t);
+
+  visibility_.width = view.width;
+  visibility_.height = view.height;
+  visibility_.samples = view.samples;
+  size_t sample_count = size_t(view.width) * view.height * view.samples;
+  visibility_.triangle.resize(sample_count);
+  visibility_.depth.resize(sample_count);
+  linear_.resize(size_t(view.width) * view.height);
+
+  const int tiles = bins_.tiles_x * bins_.tiles_y;
+  t = Clock::now();
+  parallel_for(tiles, stats.threads,
+               [&](int tile) { run_raster_tile(tile, bins_, triangles_, visibility_); });
+  stats.raster_ms = elapsed_ms(t);
+
+  ShadeInputs inputs{&scene,        &view,          &vertices_,       &sources_,
+                     &triangles_,   &visibility_,   options.filter,   options.anisotropy,
+                     to_vec3(options.background)};
+  t = Clock::now();
+  parallel_for(tiles, stats.threads,
+               [&](int tile) { run_shade_tile(tile, bins_, inputs, linear_); });
+  stats.shade_ms = elapsed_ms(t);
+
+  t = Clock::now();
+  run_resolve(linear_, visibility_, options.ssaa, options.exposure, out);
+  stats.resolve_ms = elapsed_ms(t);
+  stats.total_ms = elapsed_ms(frame_start);
+  return stats;
+}
+
+}  // namespace facet

@@ -1,0 +1,26 @@
+// Runs the stages of one frame in order and keeps their working memory between frames.
+#pragma once
+
+#include "pipeline/stages.h"
+
+namespace facet {
+
+class FrameRenderer {
+ public:
+  // Throws InputError for options out of range or not available in this build.
+  FrameStats render(const SceneData& scene, const Camera& camera, const RenderOptions& options,
+                    Framebuffer& out);
+
+ private:
+  VertexBuffer vertices_;
+  std::vector<SourceTriangle> sources_;
+  std::vector<TriangleSetup> triangles_;
+  TileBins bins_;
+  VisibilityBuffer visibility_;
+  std::vector<glm::vec3> linear_;
+};
+
+// Checks the options against SPEC's ranges and this build's abilities (throws InputError).
+void validate_options(const RenderOptions& options, const Limits& limits);
+
+}  // namespace facet

@@ -1,0 +1,89 @@
+// The plain data that flows between the stages of one frame (SPEC §6):
+//   vertex → VertexBuffer → setup → TriangleSetup[] → bin → TileBins → raster → VisibilityBuffer
+//   → shade → linear colour per pixel → resolve → Framebuffer.
+// The numbers that bound the fixed-point maths live here, next to the types that depend on them.
+#pragma once
+
+#include <cstdint>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+#include <vector>
+
+namespace facet {
+
+// SPEC §4: vertices snap to 1/256 pixel.
+constexpr int kSubpixelBits = 8;
+constexpr int kSubpixelScale = 1 << kSubpixelBits;
+
+// Triangles are clipped in homogeneous space to this many pixels beyond each side of the image
+// (the guard band); inside it, no clipping at all. Snapped coordinates then stay below
+// 2^(20+1+8) = 2^29 in magnitude (image size ≤ 16384 = 2^14 < 2^20), so edge-function
+// coefficients stay below 2^30 and a*x + b*y + c below 2^61: exact in int64.
+constexpr float kGuardBandPixels = float(1 << 20);
+
+// Screen tiles of SPEC §6: triangles are binned into 64×64-pixel tiles, and a tile is the unit
+// of work that raster and shade process (later: in parallel).
+constexpr int kTileSize = 64;
+
+constexpr uint32_t kNoTriangle = 0xFFFFFFFFu;
+
+// Per-vertex outputs of the vertex stage, for every object's vertices in scene order.
+struct VertexBuffer {
+  std::vector<glm::vec4> clip;    // P · V · M · position
+  std::vector<glm::vec3> world;   // M · position
+  std::vector<glm::vec3> normal;  // inverse-transpose(M) · normal, normalised
+  std::vector<glm::vec2> uv;
+};
+
+// A submitted triangle: indices into VertexBuffer, its material, and whether its object's
+// model matrix mirrors (negative determinant), which flips its winding (SPEC §3).
+struct SourceTriangle {
+  uint32_t v[3];
+  uint32_t material;
+  bool mirrored;
+};
+
+// A triangle ready to rasterize: one of the pieces of a SourceTriangle after clipping, snapped
+// to the subpixel grid and oriented so that its inside is positive.
+struct TriangleSetup {
+  // Edge function of the edge opposite vertex k: E_k(x, y) = a[k]·x + b[k]·y + c[k] in subpixel
+  // units, E_k = 2·area at vertex k. A sample is covered when E_k + bias[k] ≥ 0 for all k,
+  // where bias is 0 on a top or left edge and -1 otherwise (D3D10 top-left rule, SPEC §4).
+  int64_t a[3], b[3], c[3];
+  int64_t bias[3];
+  int64_t area2;                   // twice the area, subpixel² units, > 0
+  int min_x, min_y, max_x, max_y;  // pixel bounding box, inclusive, inside the image
+  // Window depth is linear in screen space: z = z_ref + dz_dx·(x - x_ref) + dz_dy·(y - y_ref),
+  // in subpixel units around the bounding box's top-left pixel centre.
+  float z_ref, dz_dx, dz_dy;
+  int64_t x_ref, y_ref;
+  // Perspective-correct interpolation: per vertex 1/w and the barycentrics of the vertex in
+  // its SourceTriangle (clipping makes new vertices inside the source triangle).
+  float inv_w[3];
+  glm::vec3 source_bary[3];
+  uint32_t source;   // index into the frame's SourceTriangle list
+  bool back_facing;  // seen from behind (kept only with cull none/front)
+};
+
+// Per sample: the id (index into TriangleSetup[]) of the nearest triangle and its depth.
+struct VisibilityBuffer {
+  int width = 0, height = 0, samples = 1;
+  std::vector<uint32_t> triangle;  // (y*width + x)*samples + s
+  std::vector<float> depth;
+};
+
+// Tile bins: for each tile, the ids of the triangles that may touch it, in submission order.
+struct TileBins {
+  int tiles_x = 0, tiles_y = 0;
+  std::vector<std::vector<uint32_t>> triangles;
+};
+
+// MSAA sample offsets in 1/16 pixel from the pixel centre: the standard D3D patterns (SPEC §4).
+struct SamplePattern {
+  int count;
+  int8_t offset[8][2];
+};
+const SamplePattern& sample_pattern(int samples);
+
+}  // namespace facet

@@ -1,0 +1,62 @@
+// The stage functions of one frame, in pipeline order; each is defined in the file named after
+// it, and frame.cpp runs them. A stage reads the previous stage's output and writes its own.
+#pragma once
+
+#include <glm/mat4x4.hpp>
+
+#include "pipeline/frame_data.h"
+#include "scene/scene.h"
+
+namespace facet {
+
+// What every stage of one frame needs to know about the view.
+struct FrameView {
+  int width = 0, height = 0;  // the sample grid: the image size times ssaa
+  int samples = 1;            // msaa samples per pixel
+  glm::mat4 view_projection{1.0f};
+  glm::vec3 eye{0.0f};
+  CullMode cull = CullMode::kBack;
+};
+
+struct SetupCounts {
+  uint64_t after_cull = 0;  // source triangles that survived frustum and face culling
+  uint64_t after_clip = 0;  // pieces to rasterize
+};
+
+// vertex.cpp: transforms every object's vertices and lists the submitted triangles.
+void run_vertex(const SceneData& scene, const FrameView& view, VertexBuffer& vertices,
+                std::vector<SourceTriangle>& triangles);
+
+// setup.cpp: culls, clips against near/far and the guard band, snaps and builds edge and
+// interpolation equations.
+SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTriangle>& triangles,
+                      const FrameView& view, std::vector<TriangleSetup>& out);
+
+// bin.cpp: sorts triangle ids into 64×64 tiles, keeping submission order per tile.
+void run_bin(const std::vector<TriangleSetup>& triangles, const FrameView& view, TileBins& bins);
+
+// raster.cpp: clears one tile of the visibility buffer and rasterizes its bin into it.
+void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleSetup>& triangles,
+                     VisibilityBuffer& visibility);
+
+// shade.cpp: shades one tile: the MSAA-averaged linear colour of each of its pixels.
+struct ShadeInputs {
+  const SceneData* scene;
+  const FrameView* view;
+  const VertexBuffer* vertices;
+  const std::vector<SourceTriangle>* sources;
+  const std::vector<TriangleSetup>* triangles;
+  const VisibilityBuffer* visibility;
+  TextureFilter filter;
+  int anisotropy;
+  glm::vec3 background;
+};
+void run_shade_tile(int tile, const TileBins& bins, const ShadeInputs& in,
+                    std::vector<glm::vec3>& linear);
+
+// resolve.cpp: averages ssaa×ssaa blocks, applies exposure and sRGB, and writes the nearest
+// covered depth per output pixel.
+void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& visibility,
+                 int ssaa, float exposure, Framebuffer& out);
+
+}  // namespace facet

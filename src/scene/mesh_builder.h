@@ -1,0 +1,21 @@
+// Turns loaded geometry (an OBJ's index triples, or a primitive's vertices) into MeshGeometry:
+// unique vertices with a normal and a uv each, and the normals mode of SPEC §3.
+#pragma once
+
+#include <string>
+
+#include "io/obj_loader.h"
+#include "scene/scene.h"
+
+namespace facet {
+
+enum class NormalsMode { kFile, kFlat, kSmooth };
+
+// `file`: the file's normals, flat face normals on faces that have none; `flat`: face normals;
+// `smooth`: area-weighted vertex normals over all faces sharing a position.
+MeshGeometry build_mesh(const ObjModel& model, NormalsMode mode);
+
+// Recomputes bounds_min/bounds_max from positions.
+void compute_bounds(MeshGeometry& mesh);
+
+}  // namespace facet

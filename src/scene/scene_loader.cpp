@@ -1,0 +1,437 @@
+#include "scene/scene_loader.h"
+
+#include <cmath>
+#include <filesystem>
+#include <glm/gtc/matrix_transform.hpp>
+#include <set>
+
+#include "io/image_io.h"
+#include "scene/json_reader.h"
+#include "scene/primitives.h"
+
+namespace facet {
+namespace {
+
+using Kind = JsonNode::Kind;
+
+// Reads typed values out of one scene file's JSON tree; every complaint names the file and the
+// line of the offending key.
+class SceneFileReader {
+ public:
+  explicit SceneFileReader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const JsonNode& node, const std::string& message) const {
+    throw InputError(file_, node.line, message);
+  }
+
+  void expect_kind(const JsonNode& node, Kind kind, const std::string& what) const {
+    if (node.kind != kind)
+      fail(node, what + " must be " + json_kind_name(kind) + ", not " + json_kind_name(node.kind));
+  }
+
+  // Checks that `object` is an object with no keys outside `allowed` (SPEC §3: unknown keys
+  // are an error, never ignored).
+  void expect_keys(const JsonNode& object, const std::string& what,
+                   std::initializer_list<const char*> allowed) const {
+    expect_kind(object, Kind::kObject, what);
+    for (const auto& [key, value] : object.members) {
+      bool known = false;
+      for (const char* name : allowed) known = known || key == name;
+      if (!known) fail(value, "unknown key \"" + key + "\" in " + what);
+    }
+  }
+
+  static const JsonNode* find(const JsonNode& object, const char* key) {
+    for (const auto& [name, value] : object.members)
+      if (name == key) return &value;
+    return nullptr;
+  }
+
+  double number(const JsonNode& node, const std::string& what) const {
+    expect_kind(node, Kind::kNumber, "\"" + what + "\"");
+    if (!std::isfinite(node.number)) fail(node, "\"" + what + "\" must be finite");
+    return node.number;
+  }
+
+  float number(const JsonNode& object, const char* key, float fallback, float lo, float hi) const {
+    const JsonNode* node = find(object, key);
+    if (!node) return fallback;
+    double value = number(*node, key);
+    if (value < lo || value > hi)
+      fail(*node, fmt_range(key, lo, hi));
+    return float(value);
+  }
+
+  int integer(const JsonNode& object, const char* key, int fallback, int lo, int hi) const {
+    const JsonNode* node = find(object, key);
+    if (!node) return fallback;
+    double value = number(*node, key);
+    if (value != std::floor(value) || value < lo || value > hi)
+      fail(*node, "\"" + std::string(key) + "\" must be an integer in [" + std::to_string(lo) +
+                      ", " + std::to_string(hi) + "]");
+    return int(value);
+  }
+
+  glm::vec3 vec3(const JsonNode& node, const char* key) const {
+    expect_kind(node, Kind::kArray, "\"" + std::string(key) + "\"");
+    if (node.items.size() != 3) fail(node, "\"" + std::string(key) + "\" must have 3 numbers");
+    return {float(number(node.items[0], key)), float(number(node.items[1], key)),
+            float(number(node.items[2], key))};
+  }
+  glm::vec3 vec3(const JsonNode& object, const char* key, glm::vec3 fallback) const {
+    const JsonNode* node = find(object, key);
+    return node ? vec3(*node, key) : fallback;
+  }
+  glm::vec2 vec2(const JsonNode& object, const char* key, glm::vec2 fallback) const {
+    const JsonNode* node = find(object, key);
+    if (!node) return fallback;
+    expect_kind(*node, Kind::kArray, "\"" + std::string(key) + "\"");
+    if (node->items.size() != 2) fail(*node, "\"" + std::string(key) + "\" must have 2 numbers");
+    return {float(number(node->items[0], key)), float(number(node->items[1], key))};
+  }
+  // A number (uniform) or [x, y, z].
+  glm::vec3 scale3(const JsonNode& object, const char* key, glm::vec3 fallback) const {
+    const JsonNode* node = find(object, key);
+    if (!node) return fallback;
+    if (node->kind == Kind::kNumber) return glm::vec3(float(number(*node, key)));
+    if (node->kind != Kind::kArray) fail(*node, "\"" + std::string(key) + "\" must be a number or an array of 3 numbers");
+    return vec3(*node, key);
+  }
+
+  std::string string(const JsonNode& object, const char* key, const std::string& fallback) const {
+    const JsonNode* node = find(object, key);
+    if (!node) return fallback;
+    expect_kind(*node, Kind::kString, "\"" + std::string(key) + "\"");
+    return node->string;
+  }
+
+  template <typename Enum>
+  Enum choice(const JsonNode& object, const char* key, Enum fallback,
+              std::initializer_list<std::pair<const char*, Enum>> names) const {
+    const JsonNode* node = find(object, key);
+    if (!node) return fallback;
+    expect_kind(*node, Kind::kString, "\"" + std::string(key) + "\"");
+    std::string list;
+    for (const auto& [name, value] : names) {
+      if (node->string == name) return value;
+      list += std::string(list.empty() ? "" : ", ") + name;
+    }
+    fail(*node, "\"" + std::string(key) + "\" must be one of " + list + ", not \"" +
+                    node->string + "\"");
+  }
+
+  bool boolean(const JsonNode& object, const char* key, bool fallback) const {
+    const JsonNode* node = find(object, key);
+    if (!node) return fallback;
+    expect_kind(*node, Kind::kBool, "\"" + std::string(key) + "\"");
+    return node->boolean;
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  static std::string fmt_range(const char* key, float lo, float hi) {
+    char buffer[160];
+    std::snprintf(buffer, sizeof buffer, "\"%s\" must be in [%g, %g]", key, lo, hi);
+    return buffer;
+  }
+  std::string file_;
+};
+
+constexpr float kHuge = 1e30f;
+
+void read_camera(const SceneFileReader& r, const JsonNode& node, Camera& camera) {
+  r.expect_keys(node, "\"camera\"", {"position", "look_at", "up", "fov_y", "near", "far"});
+  auto to_array = [](glm::vec3 v) { return Vec3{v.x, v.y, v.z}; };
+  auto from_array = [](Vec3 v) { return glm::vec3(v[0], v[1], v[2]); };
+  camera.position = to_array(r.vec3(node, "position", from_array(camera.position)));
+  camera.look_at = to_array(r.vec3(node, "look_at", from_array(camera.look_at)));
+  camera.up = to_array(r.vec3(node, "up", from_array(camera.up)));
+  camera.fov_y_degrees = r.number(node, "fov_y", camera.fov_y_degrees, 0.01f, 179.0f);
+  camera.near_plane = r.number(node, "near", camera.near_plane, 1e-6f, kHuge);
+  camera.far_plane = r.number(node, "far", camera.far_plane, 1e-6f, kHuge);
+  if (camera.far_plane <= camera.near_plane)
+    r.fail(node, "camera \"far\" must be greater than \"near\"");
+}
+
+void read_image(const SceneFileReader& r, const JsonNode& node, RenderOptions& options,
+                const Limits& limits) {
+  r.expect_keys(node, "\"image\"", {"width", "height", "background"});
+  options.width = r.integer(node, "width", options.width, 1, limits.max_output_dimension);
+  options.height = r.integer(node, "height", options.height, 1, limits.max_output_dimension);
+  glm::vec3 background = r.vec3(node, "background", glm::vec3(0.0f));
+  options.background = {background.x, background.y, background.z};
+}
+
+void read_render(const SceneFileReader& r, const JsonNode& node, RenderOptions& options,
+                 const Limits& limits) {
+  r.expect_keys(node, "\"render\"",
+                {"msaa", "ssaa", "filter", "anisotropy", "shadows", "shadow_map_size", "cull",
+                 "backend", "threads", "exposure"});
+  if (const JsonNode* msaa = SceneFileReader::find(node, "msaa")) {
+    int value = r.integer(node, "msaa", 1, 1, 8);
+    if (value != 1 && value != 2 && value != 4 && value != 8)
+      r.fail(*msaa, "\"msaa\" must be 1, 2, 4 or 8");
+    options.msaa = value;
+  }
+  options.ssaa = r.integer(node, "ssaa", options.ssaa, 1, 8);
+  if (options.msaa * options.ssaa * options.ssaa > limits.max_samples_per_pixel)
+    r.fail(node, "msaa × ssaa² exceeds " + std::to_string(limits.max_samples_per_pixel) +
+                     " samples per pixel");
+  options.filter = r.choice(node, "filter", options.filter,
+                            {{"nearest", TextureFilter::kNearest},
+                             {"bilinear", TextureFilter::kBilinear},
+                             {"trilinear", TextureFilter::kTrilinear},
+                             {"anisotropic", TextureFilter::kAnisotropic}});
+  options.anisotropy = r.integer(node, "anisotropy", options.anisotropy, 1, 16);
+  options.shadows = r.choice(node, "shadows", options.shadows,
+                             {{"off", ShadowMode::kOff}, {"map", ShadowMode::kMap},
+                              {"ray", ShadowMode::kRay}});
+  options.shadow_map_size = r.integer(node, "shadow_map_size", options.shadow_map_size, 16, 16384);
+  options.cull = r.choice(node, "cull", options.cull,
+                          {{"back", CullMode::kBack}, {"front", CullMode::kFront},
+                           {"none", CullMode::kNone}});
+  std::string backend = r.choice<std::string>(node, "backend", "cpu", {{"cpu", "cpu"}, {"cuda", "cuda"}});
+  if (backend == "cuda")
+    r.fail(*SceneFileReader::find(node, "backend"),
+           "the CUDA backend is not compiled into this build of facet");
+  options.threads = r.integer(node, "threads", options.threads, 0, 1024);
+  options.exposure = r.number(node, "exposure", options.exposure, 0.0f, kHuge);
+}
+
+Light read_light(const SceneFileReader& r, const JsonNode& node) {
+  r.expect_kind(node, Kind::kObject, "a light");
+  Light light;
+  light.type = r.choice(node, "type", LightType::kPoint,
+                        {{"point", LightType::kPoint}, {"spot", LightType::kSpot},
+                         {"directional", LightType::kDirectional}});
+  if (!SceneFileReader::find(node, "type")) r.fail(node, "a light needs a \"type\"");
+  light.color = r.vec3(node, "color", glm::vec3(1.0f));
+  auto direction = [&](const char* key) {
+    glm::vec3 d = r.vec3(node, key, glm::vec3(0.0f, -1.0f, 0.0f));
+    if (glm::length(d) == 0.0f) r.fail(node, "light \"direction\" must not be zero");
+    return glm::normalize(d);
+  };
+  switch (light.type) {
+    case LightType::kPoint:
+      r.expect_keys(node, "a point light", {"type", "position", "color", "power"});
+      light.position = r.vec3(node, "position", glm::vec3(0.0f));
+      light.power = r.number(node, "power", 100.0f, 0.0f, kHuge);
+      break;
+    case LightType::kSpot: {
+      r.expect_keys(node, "a spot light", {"type", "position", "direction", "color", "power",
+                                           "inner_angle", "outer_angle"});
+      light.position = r.vec3(node, "position", glm::vec3(0.0f));
+      light.direction = direction("direction");
+      light.power = r.number(node, "power", 100.0f, 0.0f, kHuge);
+      float inner = r.number(node, "inner_angle", 20.0f, 0.0f, 90.0f);
+      float outer = r.number(node, "outer_angle", 30.0f, 0.0f, 90.0f);
+      if (outer < inner) r.fail(node, "spot \"outer_angle\" must not be less than \"inner_angle\"");
+      light.cos_inner = std::cos(glm::radians(inner));
+      light.cos_outer = std::cos(glm::radians(outer));
+      break;
+    }
+    case LightType::kDirectional:
+      r.expect_keys(node, "a directional light", {"type", "direction", "color", "irradiance"});
+      light.direction = direction("direction");
+      light.irradiance = r.number(node, "irradiance", 1.0f, 0.0f, kHuge);
+      break;
+  }
+  return light;
+}
+
+// The scene keys of a "material" block, applied over `material` (SPEC §3: on a mesh, the keys
+// given replace those keys in every material of the mesh).
+void apply_material_overrides(const SceneFileReader& r, const JsonNode& node,
+                              const std::string& folder, SceneBuilder& builder,
+                              Material& material) {
+  auto path = [&](const char* key) {
+    std::string value = r.string(node, key, "");
+    if (value == "checker") return value;
+    return (std::filesystem::path(folder) / value).lexically_normal().string();
+  };
+  auto map = [&](const char* key, bool srgb, int& slot) {
+    if (SceneFileReader::find(node, key)) slot = builder.texture(path(key), srgb);
+  };
+  material.kd = r.vec3(node, "kd", material.kd);
+  material.ks = r.vec3(node, "ks", material.ks);
+  material.ke = r.vec3(node, "ke", material.ke);
+  material.ns = r.number(node, "ns", material.ns, 0.0f, 1e6f);
+  map("map_kd", true, material.map_kd);
+  map("map_ks", true, material.map_ks);
+  map("map_ke", true, material.map_ke);
+  map("map_normal", false, material.map_normal);
+  map("map_d", false, material.map_d);
+  material.alpha_test = r.boolean(node, "alpha_test", material.alpha_test);
+}
+
+glm::mat4 model_matrix(glm::vec3 translate, glm::vec3 rotate_degrees, glm::vec3 scale) {
+  // M = T · Rz · Ry · Rx · S: scale first, then rotate about X, Y, Z, then translate.
+  glm::mat4 m = glm::translate(glm::mat4(1.0f), translate);
+  m = glm::rotate(m, glm::radians(rotate_degrees.z), glm::vec3(0, 0, 1));
+  m = glm::rotate(m, glm::radians(rotate_degrees.y), glm::vec3(0, 1, 0));
+  m = glm::rotate(m, glm::radians(rotate_degrees.x), glm::vec3(1, 0, 0));
+  return glm::scale(m, scale);
+}
+
+void read_object(const SceneFileReader& r, const JsonNode& node, const std::string& folder,
+                 SceneBuilder& builder, SceneData& scene) {
+  r.expect_keys(node, "an object",
+                {"mesh", "primitive", "translate", "rotate", "scale", "normals", "material",
+                 "size", "uv_scale", "radius", "tube", "segments", "rings"});
+  const JsonNode* mesh = SceneFileReader::find(node, "mesh");
+  const JsonNode* primitive = SceneFileReader::find(node, "primitive");
+  if (bool(mesh) == bool(primitive))
+    r.fail(node, "an object needs exactly one of \"mesh\" or \"primitive\"");
+  const JsonNode* material_node = SceneFileReader::find(node, "material");
+  if (material_node)
+    r.expect_keys(*material_node, "\"material\"",
+                  {"kd", "ks", "ns", "ke", "map_kd", "map_ks", "map_ke", "map_normal", "map_d",
+                   "alpha_test"});
+
+  Object object;
+  object.model = model_matrix(r.vec3(node, "translate", glm::vec3(0.0f)),
+                              r.vec3(node, "rotate", glm::vec3(0.0f)),
+                              r.scale3(node, "scale", glm::vec3(1.0f)));
+  auto add_material = [&](Material material) {
+    if (material_node) apply_material_overrides(r, *material_node, folder, builder, material);
+    scene.materials.push_back(material);
+    object.materials.push_back(int(scene.materials.size()) - 1);
+  };
+
+  if (mesh) {
+    static const std::set<std::string> primitive_keys = {"size", "uv_scale", "radius", "tube",
+                                                         "segments", "rings"};
+    for (const auto& [key, value] : node.members)
+      if (primitive_keys.count(key)) r.fail(value, "\"" + key + "\" applies only to primitives");
+    NormalsMode mode = r.choice(node, "normals", NormalsMode::kFile,
+                                {{"file", NormalsMode::kFile}, {"flat", NormalsMode::kFlat},
+                                 {"smooth", NormalsMode::kSmooth}});
+    r.expect_kind(*mesh, Kind::kString, "\"mesh\"");
+    std::string path = (std::filesystem::path(folder) / mesh->string).lexically_normal().string();
+    const SceneBuilder::LoadedModel& model = builder.model(path, mode);
+    object.geometry = model.geometry;
+    add_material(builder.from_mtl(nullptr));
+    for (const ObjMaterial& mtl : model.materials) add_material(builder.from_mtl(&mtl));
+  } else {
+    if (SceneFileReader::find(node, "normals"))
+      r.fail(*SceneFileReader::find(node, "normals"), "\"normals\" applies only to meshes");
+    r.expect_kind(*primitive, Kind::kString, "\"primitive\"");
+    const std::string& type = primitive->string;
+    MeshGeometry geometry;
+    if (type == "plane") {
+      geometry = make_plane(r.vec2(node, "size", glm::vec2(1.0f)),
+                            r.vec2(node, "uv_scale", glm::vec2(1.0f)));
+    } else if (type == "cube") {
+      geometry = make_cube(r.scale3(node, "size", glm::vec3(1.0f)));
+    } else if (type == "sphere") {
+      geometry = make_sphere(r.number(node, "radius", 0.5f, 0.0f, kHuge),
+                             r.integer(node, "segments", 32, 3, 4096),
+                             r.integer(node, "rings", 16, 2, 4096));
+    } else if (type == "torus") {
+      geometry = make_torus(r.number(node, "radius", 1.0f, 0.0f, kHuge),
+                            r.number(node, "tube", 0.25f, 0.0f, kHuge),
+                            r.integer(node, "segments", 48, 3, 4096),
+                            r.integer(node, "rings", 24, 3, 4096));
+    } else {
+      r.fail(*primitive, "unknown primitive \"" + type + "\" (plane, cube, sphere or torus)");
+    }
+    object.geometry = std::make_shared<MeshGeometry>(std::move(geometry));
+    add_material(Material{});
+  }
+  scene.objects.push_back(std::move(object));
+}
+
+void check_triangle_limit(const SceneData& scene, const std::string& file, const Limits& limits) {
+  if (scene.triangle_count() > limits.max_triangles)
+    throw InputError(file, 0, "the scene has " + std::to_string(scene.triangle_count()) +
+                                  " triangles, over the limit of " +
+                                  std::to_string(limits.max_triangles));
+}
+
+}  // namespace
+
+std::unique_ptr<SceneData> load_scene_file(const std::string& path, const LoadOptions& options) {
+  std::vector<uint8_t> bytes = read_file(path, options.limits.max_file_bytes);
+  JsonNode root = parse_json(std::string(bytes.begin(), bytes.end()), path);
+  SceneFileReader r(path);
+  r.expect_keys(root, "the scene", {"camera", "image", "render", "ambient", "lights", "objects"});
+
+  auto scene = std::make_unique<SceneData>();
+  scene->limits = options.limits;
+  Diagnostics diagnostics(options.strict);
+  SceneBuilder builder(*scene, options, diagnostics);
+  std::string folder = std::filesystem::path(path).parent_path().string();
+
+  if (auto* node = SceneFileReader::find(root, "camera")) read_camera(r, *node, scene->camera);
+  if (auto* node = SceneFileReader::find(root, "image"))
+    read_image(r, *node, scene->options, options.limits);
+  if (auto* node = SceneFileReader::find(root, "render"))
+    read_render(r, *node, scene->options, options.limits);
+  scene->ambient = r.vec3(root, "ambient", glm::vec3(0.0f));
+  if (auto* node = SceneFileReader::find(root, "lights")) {
+    r.expect_kind(*node, Kind::kArray, "\"lights\"");
+    for (const JsonNode& light : node->items) scene->lights.push_back(read_light(r, light));
+  }
+  if (auto* node = SceneFileReader::find(root, "objects")) {
+    r.expect_kind(*node, Kind::kArray, "\"objects\"");
+    for (const JsonNode& object : node->items) {
+      read_object(r, object, folder, builder, *scene);
+      check_triangle_limit(*scene, path, options.limits);
+    }
+  }
+  scene->warnings = diagnostics.warnings();
+  return scene;
+}
+
+std::unique_ptr<SceneData> load_bare_model(const std::string& path, const LoadOptions& options) {
+  auto scene = std::make_unique<SceneData>();
+  scene->limits = options.limits;
+  Diagnostics diagnostics(options.strict);
+  SceneBuilder builder(*scene, options, diagnostics);
+  const SceneBuilder::LoadedModel& model = builder.model(path, NormalsMode::kFile);
+  Object object;
+  object.geometry = model.geometry;
+  scene->materials.push_back(builder.from_mtl(nullptr));
+  object.materials.push_back(0);
+  for (const ObjMaterial& mtl : model.materials) {
+    scene->materials.push_back(builder.from_mtl(&mtl));
+    object.materials.push_back(int(scene->materials.size()) - 1);
+  }
+  scene->objects.push_back(std::move(object));
+  check_triangle_limit(*scene, path, options.limits);
+
+  // A default light: a key light from above the camera's left shoulder, and a little ambient,
+  // so an unknown model reads well without a scene file.
+  scene->options.background = {0.05f, 0.05f, 0.06f};
+  scene->ambient = glm::vec3(0.04f);
+  Light key;
+  key.type = LightType::kDirectional;
+  key.direction = glm::normalize(glm::vec3(0.4f, -0.8f, -0.6f));
+  key.irradiance = 3.0f;
+  scene->lights.push_back(key);
+  frame_scene(*scene);
+  scene->warnings = diagnostics.warnings();
+  return scene;
+}
+
+void frame_scene(SceneData& scene) {
+  glm::vec3 lo, hi;
+  scene.world_bounds(lo, hi);
+  glm::vec3 centre = 0.5f * (lo + hi);
+  float radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
+  float half_fov = glm::radians(scene.camera.fov_y_degrees) * 0.5f;
+  float aspect = float(scene.options.width) / float(scene.options.height);
+  // The sphere fits when it fits the narrower of the two fields of view.
+  float half_fov_min = std::min(half_fov, std::atan(std::tan(half_fov) * aspect));
+  float distance = radius / std::sin(half_fov_min) * 1.05f;
+  glm::vec3 view_direction = glm::normalize(glm::vec3(0.0f, 0.35f, 1.0f));
+  glm::vec3 eye = centre + view_direction * distance;
+  scene.camera.position = {eye.x, eye.y, eye.z};
+  scene.camera.look_at = {centre.x, centre.y, centre.z};
+  scene.camera.up = {0, 1, 0};
+  scene.camera.near_plane = std::max(distance - radius * 1.5f, distance * 0.01f);
+  scene.camera.far_plane = distance + radius * 1.5f;
+}
+
+}  // namespace facet

@@ -1,0 +1,54 @@
+// Builds a SceneData: from a scene file (SPEC §3, every key checked, errors with their line),
+// from a bare model (framed by an automatic camera and lit by a default light, SPEC §2), or
+// from code (demo.cpp). Textures are decoded once per (file, colour space) and shared.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+
+#include "core/diagnostics.h"
+#include "io/obj_loader.h"
+#include "scene/mesh_builder.h"
+#include "scene/scene.h"
+
+namespace facet {
+
+std::unique_ptr<SceneData> load_scene_file(const std::string& path, const LoadOptions& options);
+std::unique_ptr<SceneData> load_bare_model(const std::string& path, const LoadOptions& options);
+std::unique_ptr<SceneData> make_demo_scene();
+
+// Places the camera outside the bounding sphere of everything, looking at its centre from the
+// front and a little above, and sets near/far to enclose it.
+void frame_scene(SceneData& scene);
+
+// Adds textures and materials to a SceneData under construction, decoding each image once.
+class SceneBuilder {
+ public:
+  SceneBuilder(SceneData& scene, const LoadOptions& options, Diagnostics& diagnostics)
+      : scene_(scene), options_(options), diagnostics_(diagnostics) {}
+
+  // Index into scene.textures, or -1 (after a warning) when the image cannot be read.
+  // "checker" is the generated checkerboard. Colour maps are sRGB-decoded (SPEC §4).
+  int texture(const std::string& path, bool srgb);
+
+  // Loads (once per path and normals mode) an OBJ's geometry and its MTL materials.
+  struct LoadedModel {
+    std::shared_ptr<const MeshGeometry> geometry;
+    std::vector<ObjMaterial> materials;
+  };
+  const LoadedModel& model(const std::string& path, NormalsMode mode);
+
+  // Adds a material built from an MTL entry (or the defaults, when null).
+  Material from_mtl(const ObjMaterial* mtl);
+
+ private:
+  SceneData& scene_;
+  const LoadOptions& options_;
+  Diagnostics& diagnostics_;
+  std::map<std::pair<std::string, bool>, int> textures_;
+  std::map<std::pair<std::string, int>, LoadedModel> models_;
+  uint64_t texture_bytes_ = 0;
+};
+
+}  // namespace facet

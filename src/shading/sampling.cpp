@@ -1,0 +1,93 @@
+#include "shading/sampling.h"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+
+namespace facet {
+namespace {
+
+int wrap(int i, int size) {
+  int m = i % size;
+  return m < 0 ? m + size : m;
+}
+
+const glm::vec4& texel(const TextureLevel& level, int i, int j) {
+  return level.texels[size_t(wrap(j, level.height)) * level.width + wrap(i, level.width)];
+}
+
+}  // namespace
+
+glm::vec4 sample_nearest(const TextureLevel& level, glm::vec2 uv) {
+  return texel(level, int(std::floor(uv.x * level.width)), int(std::floor(uv.y * level.height)));
+}
+
+glm::vec4 sample_bilinear(const TextureLevel& level, glm::vec2 uv) {
+  float x = uv.x * level.width - 0.5f, y = uv.y * level.height - 0.5f;
+  float fx = std::floor(x), fy = std::floor(y);
+  int i = int(fx), j = int(fy);
+  float ax = x - fx, ay = y - fy;
+  glm::vec4 bottom = glm::mix(texel(level, i, j), texel(level, i + 1, j), ax);
+  glm::vec4 top = glm::mix(texel(level, i, j + 1), texel(level, i + 1, j + 1), ax);
+  return glm::mix(bottom, top, ay);
+}
+
+glm::vec4 sample_trilinear(const Texture& texture, glm::vec2 uv, float lod) {
+  // λ ≤ 0 is magnification: GL_LINEAR on the base level.
+  if (!(lod > 0.0f)) return sample_bilinear(texture.levels[0], uv);
+  int last = int(texture.levels.size()) - 1;
+  float clamped = std::min(lod, float(last));
+  int lower = int(std::floor(clamped));
+  int upper = std::min(lower + 1, last);
+  float t = clamped - float(lower);
+  glm::vec4 a = sample_bilinear(texture.levels[lower], uv);
+  if (t == 0.0f) return a;
+  return glm::mix(a, sample_bilinear(texture.levels[upper], uv), t);
+}
+
+float texture_lod(const Texture& texture, const UvGradient& g) {
+  glm::vec2 size(float(texture.width()), float(texture.height()));
+  float rho = std::max(glm::length(g.dx * size), glm::length(g.dy * size));
+  return std::log2(rho);
+}
+
+AnisotropicFootprint anisotropic_footprint(const Texture& texture, const UvGradient& g,
+                                           int max_anisotropy) {
+  glm::vec2 size(float(texture.width()), float(texture.height()));
+  float px = glm::length(g.dx * size), py = glm::length(g.dy * size);
+  float rho_max = std::max(px, py), rho_min = std::min(px, py);
+  AnisotropicFootprint f;
+  if (rho_min > 0.0f) {
+    float ratio = std::ceil(rho_max / rho_min);
+    f.probes = int(std::min(ratio, float(max_anisotropy)));
+  } else {
+    f.probes = rho_max > 0.0f ? max_anisotropy : 1;
+  }
+  f.probes = std::max(f.probes, 1);
+  f.lod = std::log2(rho_max / float(f.probes));
+  f.major_axis = px >= py ? g.dx : g.dy;
+  return f;
+}
+
+glm::vec4 sample_texture(const Texture& texture, glm::vec2 uv, const UvGradient& gradient,
+                         TextureFilter filter, int max_anisotropy) {
+  switch (filter) {
+    case TextureFilter::kNearest: return sample_nearest(texture.levels[0], uv);
+    case TextureFilter::kBilinear: return sample_bilinear(texture.levels[0], uv);
+    case TextureFilter::kTrilinear:
+      return sample_trilinear(texture, uv, texture_lod(texture, gradient));
+    case TextureFilter::kAnisotropic: {
+      AnisotropicFootprint f = anisotropic_footprint(texture, gradient, max_anisotropy);
+      glm::vec4 sum(0.0f);
+      // Probes evenly spaced over the pixel's extent along the major axis, centred on uv.
+      for (int i = 0; i < f.probes; ++i) {
+        float offset = (float(i) + 0.5f) / float(f.probes) - 0.5f;
+        sum += sample_trilinear(texture, uv + offset * f.major_axis, f.lod);
+      }
+      return sum / float(f.probes);
+    }
+  }
+  return glm::vec4(1.0f);
+}
+
+}  // namespace facet
