@@ -1,0 +1,237 @@
+// Image files in and out: reading a file under the size limit, choosing a decoder by magic
+// bytes, and writing outputs (PNG, .npy, .pfm) through a temporary file that is fsync'ed and
+// renamed, so that an interrupted run never leaves a half-written file behind.
+#include "io/image_io.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+
+#include "core/diagnostics.h"
+
+#ifdef _WIN32
+#include <io.h>
+#include <process.h>
+#else
+#include <fcntl.h>
+#include <unistd.h>
+#endif
+
+namespace facet {
+namespace {
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+bool starts_with(const std::vector<uint8_t>& bytes, const uint8_t* magic, size_t n) {
+  return bytes.size() >= n && std::memcmp(bytes.data(), magic, n) == 0;
+}
+
+int current_pid() {
+#ifdef _WIN32
+  return _getpid();
+#else
+  return static_cast<int>(getpid());
+#endif
+}
+
+// Flushes the file's data to the disk, so the rename below never publishes a file whose
+// contents are still only in the page cache.
+bool sync_file(std::FILE* file) {
+#ifdef _WIN32
+  return _commit(_fileno(file)) == 0;
+#else
+  return fsync(fileno(file)) == 0;
+#endif
+}
+
+// After the rename, syncing the folder makes the new directory entry itself durable (POSIX
+// only; a failure here does not undo a successful write, so it is not reported).
+void sync_parent_folder(const std::filesystem::path& path) {
+#ifndef _WIN32
+  std::filesystem::path folder = path.parent_path();
+  if (folder.empty()) folder = ".";
+  const int fd = open(folder.c_str(), O_RDONLY);
+  if (fd >= 0) {
+    fsync(fd);
+    close(fd);
+  }
+#else
+  (void)path;
+#endif
+}
+
+void append_f32_le(std::vector<uint8_t>& out, float value) {
+  uint32_t bits;
+  std::memcpy(&bits, &value, sizeof bits);
+  for (int i = 0; i < 4; ++i) out.push_back(static_cast<uint8_t>(bits >> (8 * i)));
+}
+
+void append_text(std::vector<uint8_t>& out, const std::string& text) {
+  out.insert(out.end(), text.begin(), text.end());
+}
+
+// NumPy format 1.0: magic, version, little-endian header length, then a Python dict literal
+// padded with spaces and a newline so that the data starts on a 64-byte boundary.
+std::vector<uint8_t> encode_npy(int width, int height, int channels, const float* pixels) {
+  std::string dict = "{'descr': '<f4', 'fortran_order': False, 'shape': (" +
+                     std::to_string(height) + ", " + std::to_string(width) +
+                     (channels == 3 ? ", 3" : "") + "), }";
+  constexpr size_t kPreamble = 10;  // "\x93NUMPY", 2 version bytes, 2 length bytes
+  const size_t unpadded = kPreamble + dict.size() + 1;
+  dict.append((64 - unpadded % 64) % 64, ' ');
+  dict.push_back('\n');
+
+  std::vector<uint8_t> out;
+  const size_t count = size_t(width) * height * channels;
+  out.reserve(kPreamble + dict.size() + count * 4);
+  append_text(out, "\x93NUMPY");
+  out.push_back(1);
+  out.push_back(0);
+  out.push_back(static_cast<uint8_t>(dict.size() & 0xFF));
+  out.push_back(static_cast<uint8_t>(dict.size() >> 8));
+  append_text(out, dict);
+  for (size_t i = 0; i < count; ++i) append_f32_le(out, pixels[i]);
+  return out;
+}
+
+// PFM: "PF" (RGB) or "Pf" (grey), the size, and a negative scale meaning little-endian floats;
+// the format stores the bottom row first.
+std::vector<uint8_t> encode_pfm(int width, int height, int channels, const float* pixels) {
+  std::vector<uint8_t> out;
+  append_text(out, std::string(channels == 3 ? "PF" : "Pf") + "\n" + std::to_string(width) + " " +
+                       std::to_string(height) + "\n-1.0\n");
+  const size_t row_floats = size_t(width) * channels;
+  out.reserve(out.size() + row_floats * height * 4);
+  for (int row = height - 1; row >= 0; --row) {
+    const float* src = pixels + size_t(row) * row_floats;
+    for (size_t i = 0; i < row_floats; ++i) append_f32_le(out, src[i]);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<uint8_t> read_file(const std::string& path, uint64_t max_bytes) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::is_directory(status)) {
+    throw InputError(path, 0, "cannot open (it is a folder)");
+  }
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (!file) throw InputError(path, 0, std::string("cannot open (") + std::strerror(errno) + ")");
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> owned(file, &std::fclose);
+
+  // Read in blocks rather than trusting a size taken beforehand: the file may be a pipe, or
+  // change under us; the limit is checked as bytes arrive.
+  std::vector<uint8_t> bytes;
+  const uint64_t hint =
+      !ec && std::filesystem::is_regular_file(status) ? std::filesystem::file_size(path, ec) : 0;
+  if (!ec && hint > max_bytes) {
+    throw InputError(path, 0,
+                     "file too large (" + std::to_string(hint) + " bytes, the limit is " +
+                         std::to_string(max_bytes) + ")");
+  }
+  if (!ec && hint > 0) bytes.reserve(static_cast<size_t>(hint));
+  constexpr size_t kBlock = 1 << 20;
+  for (;;) {
+    const size_t old_size = bytes.size();
+    // Asking for one byte past the limit is how a file exactly at the limit is told apart from
+    // one over it.
+    const uint64_t room = max_bytes - old_size;
+    const size_t want = room >= kBlock ? kBlock : static_cast<size_t>(room) + 1;
+    bytes.resize(old_size + want);
+    const size_t got = std::fread(bytes.data() + old_size, 1, want, file);
+    bytes.resize(old_size + got);
+    if (bytes.size() > max_bytes) {
+      throw InputError(
+          path, 0, "file too large (over the limit of " + std::to_string(max_bytes) + " bytes)");
+    }
+    if (got < want) {
+      if (std::ferror(file)) {
+        throw InputError(path, 0, std::string("cannot read (") + std::strerror(errno) + ")");
+      }
+      break;
+    }
+  }
+  return bytes;
+}
+
+void write_file_atomically(const std::string& path, const std::vector<uint8_t>& bytes) {
+  // pid + counter keeps concurrent writers (other processes, other threads) off each other's
+  // temporary; the same folder keeps the rename on one file system, where it is atomic.
+  static std::atomic<unsigned> counter{0};
+  const std::string temp =
+      path + ".tmp." + std::to_string(current_pid()) + "." + std::to_string(counter++);
+  std::FILE* file = std::fopen(temp.c_str(), "wb");
+  if (!file) {
+    throw std::runtime_error(path + ": cannot write (" + std::strerror(errno) + ")");
+  }
+  bool ok = bytes.empty() || std::fwrite(bytes.data(), 1, bytes.size(), file) == bytes.size();
+  int saved_errno = ok ? 0 : errno;
+  if (ok && (std::fflush(file) != 0 || !sync_file(file))) {
+    ok = false;
+    saved_errno = errno;
+  }
+  if (std::fclose(file) != 0 && ok) {
+    ok = false;
+    saved_errno = errno;
+  }
+  std::error_code ec;
+  if (ok) {
+    std::filesystem::rename(temp, path, ec);
+    if (ec) {
+      std::filesystem::remove(temp, ec);
+      throw std::runtime_error(path + ": cannot write (rename failed: " + ec.message() + ")");
+    }
+    sync_parent_folder(path);
+    return;
+  }
+  std::filesystem::remove(temp, ec);
+  throw std::runtime_error(path + ": cannot write (" + std::strerror(saved_errno) + ")");
+}
+
+Image8 load_image(const std::string& path, const Limits& limits) {
+  const std::vector<uint8_t> bytes = read_file(path, limits.max_file_bytes);
+  static constexpr uint8_t kPng[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  static constexpr uint8_t kJpeg[] = {0xFF, 0xD8, 0xFF};
+  static constexpr uint8_t kBmp[] = {'B', 'M'};
+  if (starts_with(bytes, kPng, sizeof kPng)) {
+    return decode_png(bytes.data(), bytes.size(), path, limits);
+  }
+  if (starts_with(bytes, kJpeg, sizeof kJpeg) || starts_with(bytes, kBmp, sizeof kBmp)) {
+    return decode_stb(bytes.data(), bytes.size(), path, limits);
+  }
+  // TGA has no signature at the start (the TGA 2.0 footer is optional), so it goes by name.
+  if (lower_extension(path) == ".tga") return decode_tga(bytes.data(), bytes.size(), path, limits);
+  throw InputError(path, 0, "unrecognised image format (not PNG, JPEG, BMP or .tga)");
+}
+
+void write_float_image(const std::string& path, int width, int height, int channels,
+                       const float* pixels) {
+  if ((channels != 1 && channels != 3) || width <= 0 || height <= 0 || !pixels) {
+    throw std::invalid_argument("write_float_image: bad image for " + path);
+  }
+  const std::string ext = lower_extension(path);
+  if (ext == ".npy") {
+    write_file_atomically(path, encode_npy(width, height, channels, pixels));
+  } else if (ext == ".pfm") {
+    write_file_atomically(path, encode_pfm(width, height, channels, pixels));
+  } else {
+    throw InputError(path, 0, "unknown float image format \"" + ext + "\" (use .npy or .pfm)");
+  }
+}
+
+}  // namespace facet

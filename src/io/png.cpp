@@ -1,0 +1,194 @@
+// PNG in and out through libspng (the only file that includes <spng.h>). Decoding checks every
+// chunk CRC, caps dimensions, chunk memory and decoded size before anything large is allocated;
+// encoding builds the file in memory and hands it to write_file_atomically.
+#include <spng.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "core/diagnostics.h"
+#include "io/image_io.h"
+
+namespace facet {
+namespace {
+
+// Ancillary chunks (text, ICC profiles, ...) are cached by spng; textures need none of them,
+// so a few MiB is generous, and a hostile file cannot make spng hold more.
+constexpr size_t kChunkCacheBytes = 16u << 20;
+
+// DEFLATE cannot expand data by more than 1032:1 (a 258-byte match per 2 bits), so a PNG
+// whose filtered scanlines would need more than this many bytes per compressed byte is
+// truncated or lying about its size; refusing it early stops small decompression bombs from
+// allocating their claimed size.
+constexpr uint64_t kMaxDeflateRatio = 1032;
+
+struct SpngDeleter {
+  void operator()(spng_ctx* ctx) const { spng_ctx_free(ctx); }
+};
+using SpngContext = std::unique_ptr<spng_ctx, SpngDeleter>;
+
+int png_samples(uint8_t colour_type) {
+  switch (colour_type) {
+    case SPNG_COLOR_TYPE_GRAYSCALE:
+      return 1;
+    case SPNG_COLOR_TYPE_TRUECOLOR:
+      return 3;
+    case SPNG_COLOR_TYPE_INDEXED:
+      return 1;
+    case SPNG_COLOR_TYPE_GRAYSCALE_ALPHA:
+      return 2;
+    case SPNG_COLOR_TYPE_TRUECOLOR_ALPHA:
+      return 4;
+  }
+  return 4;
+}
+
+// Walks the chunk lengths (spng has already checked every CRC on the way) to see that the file
+// holds a whole IEND chunk.
+bool has_complete_iend(const uint8_t* data, size_t size) {
+  size_t pos = 8;  // after the signature
+  while (size - pos >= 12) {
+    const uint64_t length = (uint64_t{data[pos]} << 24) | (uint64_t{data[pos + 1]} << 16) |
+                            (uint64_t{data[pos + 2]} << 8) | data[pos + 3];
+    if (length > size - pos - 12) return false;
+    if (std::memcmp(data + pos + 4, "IEND", 4) == 0) return true;
+    pos += 12 + length;
+  }
+  return false;
+}
+
+}  // namespace
+
+Image8 decode_png(const uint8_t* data, size_t size, const std::string& name, const Limits& limits) {
+  SpngContext ctx(spng_ctx_new(0));
+  if (!ctx) throw std::runtime_error("libspng: cannot create a decoder context");
+  auto fail = [&](const std::string& what, int err) {
+    throw InputError(name, 0, "bad PNG: " + what + " (" + spng_strerror(err) + ")");
+  };
+
+  // A wrong CRC is an error for ancillary chunks too (spng's default silently drops them), so
+  // a corrupt file is never half-trusted.
+  int err = spng_set_crc_action(ctx.get(), SPNG_CRC_ERROR, SPNG_CRC_ERROR);
+  if (!err) {
+    const auto dim = static_cast<uint32_t>(limits.max_texture_dimension);
+    err = spng_set_image_limits(ctx.get(), dim, dim);
+  }
+  // No chunk can be longer than the file itself; the cache caps what spng keeps in memory.
+  if (!err) err = spng_set_chunk_limits(ctx.get(), size, kChunkCacheBytes);
+  if (!err) err = spng_set_png_buffer(ctx.get(), data, size);
+  if (err) fail("cannot set up the decoder", err);
+
+  spng_ihdr ihdr{};
+  err = spng_get_ihdr(ctx.get(), &ihdr);
+  if (err == SPNG_EUSER_WIDTH || err == SPNG_EUSER_HEIGHT) {
+    throw InputError(name, 0,
+                     "PNG is " + std::to_string(ihdr.width) + "x" + std::to_string(ihdr.height) +
+                         " or larger, over the texture limit of " +
+                         std::to_string(limits.max_texture_dimension));
+  }
+  if (err) fail("cannot read the header", err);
+  if (ihdr.width == 0 || ihdr.height == 0 ||
+      ihdr.width > static_cast<uint32_t>(limits.max_texture_dimension) ||
+      ihdr.height > static_cast<uint32_t>(limits.max_texture_dimension)) {
+    throw InputError(name, 0,
+                     "PNG is " + std::to_string(ihdr.width) + "x" + std::to_string(ihdr.height) +
+                         ", outside 1.." + std::to_string(limits.max_texture_dimension));
+  }
+
+  // Keep grey, grey+alpha, RGB and RGBA as they are where the file is 8-bit (SPNG_FMT_PNG is then
+  // exactly that layout); low-bit grey is widened with G8; anything else (palette, tRNS, 16-bit)
+  // becomes RGB8 or RGBA8, spng scaling 16-bit samples to 8 bits.
+  spng_trns trns{};
+  err = spng_get_trns(ctx.get(), &trns);
+  if (err && err != SPNG_ECHUNKAVAIL) fail("cannot read the chunks before the image data", err);
+  const bool has_trns = err == 0;
+  int fmt = SPNG_FMT_RGBA8;
+  int channels = 4;
+  int flags = SPNG_DECODE_TRNS;
+  const bool grey = ihdr.color_type == SPNG_COLOR_TYPE_GRAYSCALE;
+  if (ihdr.bit_depth == 8 && !has_trns && ihdr.color_type != SPNG_COLOR_TYPE_INDEXED) {
+    fmt = SPNG_FMT_PNG;
+    channels = png_samples(ihdr.color_type);
+    flags = 0;  // SPNG_FMT_PNG takes no decode flags
+  } else if (grey && ihdr.bit_depth < 8 && !has_trns) {
+    fmt = SPNG_FMT_G8;
+    channels = 1;
+    flags = 0;  // nor does G8
+  } else if (!has_trns && (grey || ihdr.color_type == SPNG_COLOR_TYPE_TRUECOLOR)) {
+    fmt = SPNG_FMT_RGB8;
+    channels = 3;
+  }
+
+  size_t out_len = 0;
+  err = spng_decoded_image_size(ctx.get(), fmt, &out_len);
+  if (err) fail("cannot size the image", err);
+  if (out_len > limits.max_texture_bytes_total) {
+    throw InputError(name, 0,
+                     "PNG decodes to " + std::to_string(out_len) +
+                         " bytes, over the texture memory limit of " +
+                         std::to_string(limits.max_texture_bytes_total));
+  }
+  const uint64_t row_bits = uint64_t{ihdr.width} * png_samples(ihdr.color_type) * ihdr.bit_depth;
+  const uint64_t filtered_bytes = uint64_t{ihdr.height} * (1 + (row_bits + 7) / 8);
+  if (filtered_bytes > kMaxDeflateRatio * size + 1024) {
+    throw InputError(name, 0,
+                     "truncated PNG: " + std::to_string(size) + " bytes cannot hold a " +
+                         std::to_string(ihdr.width) + "x" + std::to_string(ihdr.height) + " image");
+  }
+
+  Image8 image;
+  image.width = static_cast<int>(ihdr.width);
+  image.height = static_cast<int>(ihdr.height);
+  image.channels = channels;
+  image.pixels.resize(out_len);
+  err = spng_decode_image(ctx.get(), image.pixels.data(), out_len, fmt, flags);
+  if (err) fail("cannot decode the image", err);
+  // Read on to IEND so CRC errors in chunks after the image data are caught as well.
+  err = spng_decode_chunks(ctx.get());
+  if (err) fail("corrupt chunk after the image data", err);
+  // spng accepts a file that ends inside or before IEND; a cut file is still a cut file.
+  if (!has_complete_iend(data, size)) {
+    throw InputError(name, 0, "truncated PNG: it ends before its IEND chunk");
+  }
+  return image;
+}
+
+void write_png(const std::string& path, const Image8& image) {
+  if (image.channels < 1 || image.channels > 4 || image.width <= 0 || image.height <= 0 ||
+      image.pixels.size() != size_t(image.width) * image.height * image.channels) {
+    throw std::invalid_argument("write_png: malformed image for " + path);
+  }
+  SpngContext ctx(spng_ctx_new(SPNG_CTX_ENCODER));
+  if (!ctx) throw std::runtime_error("libspng: cannot create an encoder context");
+  static constexpr uint8_t kColourTypes[] = {
+      SPNG_COLOR_TYPE_GRAYSCALE, SPNG_COLOR_TYPE_GRAYSCALE_ALPHA, SPNG_COLOR_TYPE_TRUECOLOR,
+      SPNG_COLOR_TYPE_TRUECOLOR_ALPHA};
+  spng_ihdr ihdr{};
+  ihdr.width = static_cast<uint32_t>(image.width);
+  ihdr.height = static_cast<uint32_t>(image.height);
+  ihdr.bit_depth = 8;
+  ihdr.color_type = kColourTypes[image.channels - 1];
+
+  int err = spng_set_option(ctx.get(), SPNG_ENCODE_TO_BUFFER, 1);
+  if (!err) err = spng_set_ihdr(ctx.get(), &ihdr);
+  if (!err) {
+    err = spng_encode_image(ctx.get(), image.pixels.data(), image.pixels.size(), SPNG_FMT_PNG,
+                            SPNG_ENCODE_FINALIZE);
+  }
+  size_t png_size = 0;
+  void* png = nullptr;
+  if (!err) png = spng_get_png_buffer(ctx.get(), &png_size, &err);
+  if (err || !png) {
+    std::free(png);
+    throw std::runtime_error(path + ": cannot encode PNG (" + spng_strerror(err) + ")");
+  }
+  // spng hands over a malloc'ed buffer that the caller frees.
+  std::unique_ptr<void, decltype(&std::free)> owned(png, &std::free);
+  const auto* bytes = static_cast<const uint8_t*>(png);
+  write_file_atomically(path, std::vector<uint8_t>(bytes, bytes + png_size));
+}
+
+}  // namespace facet
