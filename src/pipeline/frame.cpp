@@ -4,8 +4,9 @@
 // submission order, so the image is the same for every thread count.
 #include "pipeline/frame.h"
 
+#include "parallel/parallel_for.h"
+
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
@@ -26,19 +27,6 @@ glm::vec3 to_vec3(const Vec3& v) { return {v[0], v[1], v[2]}; }
 int worker_count(int requested) {
   if (requested > 0) return requested;
   return std::max(1, int(std::thread::hardware_concurrency()));
-}
-
-// Runs work(i) for i in [0, count) on `threads` threads (the caller's among them).
-template <typename Work>
-void parallel_for(int count, int threads, const Work& work) {
-  std::atomic<int> next{0};
-  auto worker = [&] {
-    for (int i = next++; i < count; i = next++) work(i);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::min(threads, count); ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& thread : pool) thread.join();
 }
 
 }  // namespace
@@ -120,7 +108,12 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
   stats.shade_ms = elapsed_ms(t);
 
   t = Clock::now();
-  run_resolve(linear_, visibility_, options.ssaa, options.exposure, out);
+  prepare_framebuffer(options.width, options.height, out);
+  const int bands = (options.height + kTileSize - 1) / kTileSize;
+  parallel_for(bands, stats.threads, [&](int band) {
+    run_resolve(linear_, visibility_, options.ssaa, options.exposure, band * kTileSize,
+                std::min(options.height, (band + 1) * kTileSize), out);
+  });
   stats.resolve_ms = elapsed_ms(t);
   stats.total_ms = elapsed_ms(frame_start);
   return stats;

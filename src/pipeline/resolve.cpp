@@ -10,25 +10,47 @@
 namespace facet {
 namespace {
 
-uint8_t encode_srgb(float linear) {
-  float c = std::clamp(linear, 0.0f, 1.0f);
-  float encoded = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
-  return uint8_t(std::floor(encoded * 255.0f + 0.5f));
-}
+// The 8-bit sRGB encoding of clamp(L, 0, 1), rounded to nearest: code k is output exactly when
+// L lies in [t(k-1), t(k)), where t(k) is the linear value whose exact encoding is (k+0.5)/255.
+// Searching these 255 thresholds gives the correctly rounded code of the exact IEC 61966-2-1
+// curve, with no pow() per pixel.
+class SrgbEncoder {
+ public:
+  SrgbEncoder() {
+    for (int k = 0; k < 255; ++k) {
+      double e = (k + 0.5) / 255.0;
+      threshold_[k] = float(e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4));
+    }
+  }
+  uint8_t encode(float linear) const {
+    // Branch-free binary search for the number of thresholds ≤ linear (NaN encodes as 0).
+    int code = 0;
+    for (int step = 128; step > 0; step /= 2)
+      if (code + step <= 255 && threshold_[code + step - 1] <= linear) code += step;
+    return uint8_t(code);
+  }
+
+ private:
+  float threshold_[255];
+};
 
 }  // namespace
 
-void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& visibility,
-                 int ssaa, float exposure, Framebuffer& out) {
-  const int width = visibility.width / ssaa, height = visibility.height / ssaa;
+void prepare_framebuffer(int width, int height, Framebuffer& out) {
   out.width = width;
   out.height = height;
   out.rgba8.resize(size_t(width) * height * 4);
   out.depth.resize(size_t(width) * height);
   out.linear.resize(size_t(width) * height * 3);
+}
+
+void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& visibility,
+                 int ssaa, float exposure, int row_begin, int row_end, Framebuffer& out) {
+  const int width = out.width;
   const int samples = visibility.samples;
   const float weight = 1.0f / float(ssaa * ssaa);
-  for (int y = 0; y < height; ++y) {
+  static const SrgbEncoder srgb;
+  for (int y = row_begin; y < row_end; ++y) {
     for (int x = 0; x < width; ++x) {
       glm::vec3 sum(0.0f);
       float nearest = 1.0f;
@@ -45,9 +67,9 @@ void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& v
       out.linear[o * 3 + 0] = colour.r;
       out.linear[o * 3 + 1] = colour.g;
       out.linear[o * 3 + 2] = colour.b;
-      out.rgba8[o * 4 + 0] = encode_srgb(colour.r * exposure);
-      out.rgba8[o * 4 + 1] = encode_srgb(colour.g * exposure);
-      out.rgba8[o * 4 + 2] = encode_srgb(colour.b * exposure);
+      out.rgba8[o * 4 + 0] = srgb.encode(colour.r * exposure);
+      out.rgba8[o * 4 + 1] = srgb.encode(colour.g * exposure);
+      out.rgba8[o * 4 + 2] = srgb.encode(colour.b * exposure);
       out.rgba8[o * 4 + 3] = 255;
       out.depth[o] = nearest;
     }

@@ -55,8 +55,10 @@ void run_shade_tile(int tile, const TileBins& bins, const ShadeInputs& in,
                     std::vector<glm::vec3>& linear);
 
 // resolve.cpp: averages ssaa×ssaa blocks, applies exposure and sRGB, and writes the nearest
-// covered depth per output pixel.
+// covered depth per output pixel, for output rows [row_begin, row_end) of a framebuffer that
+// prepare_framebuffer sized.
+void prepare_framebuffer(int width, int height, Framebuffer& out);
 void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& visibility,
-                 int ssaa, float exposure, Framebuffer& out);
+                 int ssaa, float exposure, int row_begin, int row_end, Framebuffer& out);
 
 }  // namespace facet
