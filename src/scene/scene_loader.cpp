@@ -421,8 +421,9 @@ void frame_scene(SceneData& scene) {
   glm::vec3 centre = 0.5f * (lo + hi);
   float radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
   float half_fov = glm::radians(scene.camera.fov_y_degrees) * 0.5f;
-  float aspect = float(scene.options.width) / float(scene.options.height);
-  // The sphere fits when it fits the narrower of the two fields of view.
+  // The sphere fits when it fits the narrower of the two fields of view; assume the image is at
+  // most square, so a later --size of any landscape shape still shows all of it.
+  float aspect = std::min(1.0f, float(scene.options.width) / float(scene.options.height));
   float half_fov_min = std::min(half_fov, std::atan(std::tan(half_fov) * aspect));
   float distance = radius / std::sin(half_fov_min) * 1.05f;
   glm::vec3 view_direction = glm::normalize(glm::vec3(0.0f, 0.35f, 1.0f));
