@@ -87,7 +87,7 @@ facet::Scene load_scene(const RenderFlags& f) {
   load.limits = f.limits;
   load.strict = f.strict;
   facet::Scene scene = f.input == kDemoInput && !std::filesystem::exists(f.input)
-                           ? facet::Scene::demo()
+                           ? facet::Scene::demo(load)
                            : facet::Scene::load(f.input, load);
   for (const std::string& warning : scene.info().warnings)
     fmt::print(stderr, "warning: {}\n", warning);
@@ -132,11 +132,6 @@ facet::Scene load_scene(const RenderFlags& f) {
   if (f.fov) {
     if (!(*f.fov > 0.0f && *f.fov < 180.0f)) throw facet::InputError("--fov must be in (0, 180)");
     c.fov_y_degrees = *f.fov;
-  }
-  if (o.shadows != facet::ShadowMode::kOff) {
-    // Shadows arrive with the image-quality work; until then say so rather than pretend.
-    fmt::print(stderr, "warning: shadows are not implemented in this version; rendering without\n");
-    o.shadows = facet::ShadowMode::kOff;
   }
   return scene;
 }

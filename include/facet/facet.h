@@ -96,8 +96,8 @@ class Scene {
   // Loads a .json scene or a bare .obj model; a bare model gets a camera framing its bounding
   // sphere and a default light (SPEC §2). Throws InputError.
   static Scene load(const std::string& path, const LoadOptions& options = {});
-  // The built-in demo scene, generated in code (no files needed).
-  static Scene demo();
+  // The built-in demo scene, generated in code (no files needed), under the given limits.
+  static Scene demo(const LoadOptions& options = {});
 
   Scene(Scene&&) noexcept;
   Scene& operator=(Scene&&) noexcept;

@@ -20,7 +20,7 @@ Scene Scene::load(const std::string& path, const LoadOptions& options) {
   throw InputError(path, 0, "unknown input type (expected a .json scene or an .obj model)");
 }
 
-Scene Scene::demo() { return Scene(make_demo_scene()); }
+Scene Scene::demo(const LoadOptions& options) { return Scene(make_demo_scene(options)); }
 
 Camera& Scene::camera() { return data_->camera; }
 const Camera& Scene::camera() const { return data_->camera; }

@@ -48,6 +48,8 @@ void validate_options(const RenderOptions& o, const Limits& limits) {
          " pixels on a side");
   if (o.anisotropy < 1 || o.anisotropy > 16) fail("anisotropy must be in 1..16");
   if (o.threads < 0) fail("threads must be 0 (all cores) or more");
+  if (o.shadows == ShadowMode::kRay) fail("shadows \"ray\" are not implemented in this build yet");
+  if (o.shadow_map_size < 16 || o.shadow_map_size > 16384) fail("shadow map size must be in 16..16384");
   if (!(o.exposure >= 0.0f) || !std::isfinite(o.exposure)) fail("exposure must be finite and >= 0");
 }
 
@@ -71,6 +73,11 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
   view.view_projection = projection * view_matrix;
 
   Clock::time_point t = Clock::now();
+  const bool shadows = options.shadows == ShadowMode::kMap && !scene.lights.empty();
+  if (shadows) run_shadow_maps(scene, options.shadow_map_size, stats.threads, shadow_work_, shadow_maps_);
+  stats.shadow_ms = elapsed_ms(t);
+
+  t = Clock::now();
   run_vertex(scene, view, vertices_, sources_);
   stats.vertex_ms = elapsed_ms(t);
   stats.triangles_in = sources_.size();
@@ -101,7 +108,7 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
 
   ShadeInputs inputs{&scene,        &view,          &vertices_,       &sources_,
                      &triangles_,   &visibility_,   options.filter,   options.anisotropy,
-                     to_vec3(options.background)};
+                     to_vec3(options.background), shadows ? &shadow_maps_ : nullptr};
   t = Clock::now();
   parallel_for(tiles, stats.threads,
                [&](int tile) { run_shade_tile(tile, bins_, inputs, linear_); });

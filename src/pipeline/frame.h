@@ -18,6 +18,8 @@ class FrameRenderer {
   TileBins bins_;
   VisibilityBuffer visibility_;
   std::vector<glm::vec3> linear_;
+  ShadowWork shadow_work_;
+  std::vector<ShadowMap> shadow_maps_;
 };
 
 // Checks the options against SPEC's ranges and this build's abilities (throws InputError).

@@ -91,9 +91,11 @@ bool build_setup(const ScreenVertex v[3], int64_t area2, const FrameView& view, 
     dz_dx += double(out.a[k]) * v[k].z;
     dz_dy += double(out.b[k]) * v[k].z;
   }
-  out.z_ref = float(z_ref / double(area2));
   out.dz_dx = float(dz_dx / double(area2));
   out.dz_dy = float(dz_dy / double(area2));
+  double max_slope = std::max(std::abs(dz_dx), std::abs(dz_dy)) / double(area2) * kSubpixelScale;
+  out.z_ref = float(z_ref / double(area2) + view.depth_bias_constant +
+                    view.depth_bias_slope * max_slope);
   for (int k = 0; k < 3; ++k) {
     out.inv_w[k] = v[k].inv_w;
     out.source_bary[k] = v[k].bary;

@@ -6,6 +6,7 @@
 
 #include "pipeline/frame_data.h"
 #include "scene/scene.h"
+#include "shading/shadow_map.h"
 
 namespace facet {
 
@@ -16,6 +17,10 @@ struct FrameView {
   glm::mat4 view_projection{1.0f};
   glm::vec3 eye{0.0f};
   CullMode cull = CullMode::kBack;
+  // Slope-scaled depth bias, added to every sample's depth (shadow passes only; 0 otherwise):
+  // constant + slope · max(|∂z/∂x|, |∂z/∂y|) per pixel, as glPolygonOffset does.
+  float depth_bias_constant = 0.0f;
+  float depth_bias_slope = 0.0f;
 };
 
 struct SetupCounts {
@@ -50,9 +55,22 @@ struct ShadeInputs {
   TextureFilter filter;
   int anisotropy;
   glm::vec3 background;
+  const std::vector<ShadowMap>* shadow_maps;  // one per light, or null: no shadows
 };
 void run_shade_tile(int tile, const TileBins& bins, const ShadeInputs& in,
                     std::vector<glm::vec3>& linear);
+
+// shadow.cpp: draws the depth of every face of every light's shadow map with the stages above
+// (depth only, no face culling, slope-scaled bias). `work` is scratch reused between frames.
+struct ShadowWork {
+  VertexBuffer vertices;
+  std::vector<SourceTriangle> sources;
+  std::vector<TriangleSetup> triangles;
+  TileBins bins;
+  VisibilityBuffer visibility;
+};
+void run_shadow_maps(const SceneData& scene, int size, int threads, ShadowWork& work,
+                     std::vector<ShadowMap>& maps);
 
 // resolve.cpp: averages ssaa×ssaa blocks, applies exposure and sRGB, and writes the nearest
 // covered depth per output pixel, for output rows [row_begin, row_end) of a framebuffer that

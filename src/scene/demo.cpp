@@ -8,8 +8,9 @@
 
 namespace facet {
 
-std::unique_ptr<SceneData> make_demo_scene() {
+std::unique_ptr<SceneData> make_demo_scene(const LoadOptions& options) {
   auto scene = std::make_unique<SceneData>();
+  scene->limits = options.limits;
   scene->camera.position = {0.0f, 2.4f, 6.5f};
   scene->camera.look_at = {0.0f, 0.6f, 0.0f};
   scene->camera.fov_y_degrees = 50.0f;
@@ -75,6 +76,7 @@ std::unique_ptr<SceneData> make_demo_scene() {
   sky.color = {0.55f, 0.65f, 0.9f};
   sky.irradiance = 1.2f;
   scene->lights.push_back(sky);
+  check_triangle_limit(*scene, "demo", options.limits);
   return scene;
 }
 

@@ -342,6 +342,8 @@ void read_object(const SceneFileReader& r, const JsonNode& node, const std::stri
   scene.objects.push_back(std::move(object));
 }
 
+}  // namespace
+
 void check_triangle_limit(const SceneData& scene, const std::string& file, const Limits& limits) {
   if (scene.triangle_count() > limits.max_triangles)
     throw InputError(file, 0, "the scene has " + std::to_string(scene.triangle_count()) +
@@ -349,7 +351,6 @@ void check_triangle_limit(const SceneData& scene, const std::string& file, const
                                   std::to_string(limits.max_triangles));
 }
 
-}  // namespace
 
 std::unique_ptr<SceneData> load_scene_file(const std::string& path, const LoadOptions& options) {
   std::vector<uint8_t> bytes = read_file(path, options.limits.max_file_bytes);

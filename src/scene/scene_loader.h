@@ -16,7 +16,10 @@ namespace facet {
 
 std::unique_ptr<SceneData> load_scene_file(const std::string& path, const LoadOptions& options);
 std::unique_ptr<SceneData> load_bare_model(const std::string& path, const LoadOptions& options);
-std::unique_ptr<SceneData> make_demo_scene();
+std::unique_ptr<SceneData> make_demo_scene(const LoadOptions& options);
+
+// Throws InputError when the scene holds more triangles than limits.max_triangles.
+void check_triangle_limit(const SceneData& scene, const std::string& file, const Limits& limits);
 
 // Places the camera outside the bounding sphere of everything, looking at its centre from the
 // front and a little above, and sets near/far to enclose it.

@@ -8,6 +8,7 @@
 
 #include "scene/scene.h"
 #include "shading/sampling.h"
+#include "shading/shadow_map.h"
 
 namespace facet {
 
@@ -30,8 +31,9 @@ SurfaceSample evaluate_material(const Material& material, const std::vector<Text
 // The irradiance scale E_i · C_i of one light at point p, and the unit vector l towards it.
 glm::vec3 light_irradiance(const Light& light, glm::vec3 position, glm::vec3& to_light);
 
-// L = Ke + ambient ⊙ a + Σ E_i C_i [a/π + Ks (Ns+8)/(8π) max(0, n·h)^Ns] max(0, n·l), with V = 1.
+// L = Ke + ambient ⊙ a + Σ V_i E_i C_i [a/π + Ks (Ns+8)/(8π) max(0, n·h)^Ns] max(0, n·l).
+// V_i comes from shadow_maps[i] when shadow_maps is given (one per light), else V_i = 1.
 glm::vec3 shade_blinn_phong(const SurfaceSample& surface, const std::vector<Light>& lights,
-                            glm::vec3 ambient);
+                            glm::vec3 ambient, const std::vector<ShadowMap>* shadow_maps);
 
 }  // namespace facet

@@ -1,0 +1,44 @@
+// Shadow stage: the scene and its lights → one ShadowMap per light (SPEC §5), drawn by the same
+// vertex, setup, bin and raster stages as the image, in a depth-only mode: one sample per texel,
+// no face culling (both sides of a surface cast), and a slope-scaled depth bias so that a lit
+// surface does not shadow itself.
+#include "parallel/parallel_for.h"
+#include "pipeline/stages.h"
+
+namespace facet {
+
+void run_shadow_maps(const SceneData& scene, int size, int threads, ShadowWork& work,
+                     std::vector<ShadowMap>& maps) {
+  glm::vec3 lo, hi;
+  scene.world_bounds(lo, hi);
+  maps.resize(scene.lights.size());
+  for (size_t l = 0; l < scene.lights.size(); ++l) {
+    ShadowMap& map = maps[l];
+    map = plan_shadow_map(scene.lights[l], size, lo, hi);
+    for (ShadowFace& face : map.faces) {
+      FrameView view;
+      view.width = view.height = size;
+      view.samples = 1;
+      view.view_projection = face.view_projection;
+      view.eye = map.light_position;
+      view.cull = CullMode::kNone;
+      view.depth_bias_slope = kShadowBiasSlope;
+      view.depth_bias_constant = map.type == LightType::kDirectional
+                                     ? kShadowBiasConstantOrthographic
+                                     : kShadowBiasConstantPerspective;
+      run_vertex(scene, view, work.vertices, work.sources);
+      run_setup(work.vertices, work.sources, view, work.triangles);
+      run_bin(work.triangles, view, work.bins);
+      work.visibility.width = work.visibility.height = size;
+      work.visibility.samples = 1;
+      work.visibility.triangle.resize(size_t(size) * size);
+      work.visibility.depth.resize(size_t(size) * size);
+      parallel_for(work.bins.tiles_x * work.bins.tiles_y, threads, [&](int tile) {
+        run_raster_tile(tile, work.bins, work.triangles, work.visibility);
+      });
+      face.depth = work.visibility.depth;
+    }
+  }
+}
+
+}  // namespace facet

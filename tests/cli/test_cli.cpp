@@ -1,0 +1,667 @@
+// The facet command line against SPEC §2 and §3, run as a separate process: exit codes, the
+// one-line "error: FILE[:LINE]: ..." format, warnings and --strict, limits checked before any
+// large allocation, no output (or temporary) left behind on failure, deterministic output, and
+// the side outputs (.npy/.pfm depth and linear colour, bench JSON, --version, info).
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "facet/facet.h"
+#include "support/test_support.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* const kFacet = FACET_BINARY_DIR "/facet";
+
+struct RunResult {
+  int exit_code = -1;  // 128 + signal when the process was killed
+  std::string out;
+  std::string err;
+  double wall_s = 0;
+};
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void write_bytes(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out << bytes;
+  ASSERT_TRUE(out.good()) << "cannot write " << path;
+}
+
+bool starts_with(const std::string& text, const std::string& prefix) {
+  return text.compare(0, prefix.size(), prefix) == 0;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// Exactly one line, newline-terminated.
+bool is_one_line(const std::string& text) {
+  return !text.empty() && text.back() == '\n' && text.find('\n') == text.size() - 1;
+}
+
+// "FILE[:LINE]: message" after the "warning: " or "error: " tag (SPEC §2).
+bool has_located_format(const std::string& line, const std::string& tag) {
+  static const std::regex located("^[^:\n]+(:[0-9]+)?: .+$");
+  return starts_with(line, tag) && std::regex_match(line.substr(tag.size()), located);
+}
+
+bool is_png(const std::string& path) {
+  return starts_with(read_bytes(path), "\x89PNG\r\n\x1a\n");
+}
+
+// Each test gets an empty working folder (the facet process runs there, so errors name the
+// relative paths the test passed) and a second folder for the captured stdout/stderr, so
+// that the working folder's listing shows exactly what facet created.
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string name =
+        std::string("cli.") + ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    dir_ = facet::test::scratch_dir(name);
+    io_dir_ = facet::test::scratch_dir(name + ".io");
+  }
+
+  std::string path(const std::string& name) const { return dir_ + "/" + name; }
+  void write(const std::string& name, const std::string& text) { write_bytes(path(name), text); }
+
+  std::set<std::string> listing() const {
+    std::set<std::string> names;
+    for (const auto& entry : fs::directory_iterator(dir_))
+      names.insert(entry.path().filename().string());
+    return names;
+  }
+
+  // Runs facet with `args` in the working folder; stdin is /dev/null.
+  RunResult run(const std::vector<std::string>& args) const {
+    std::vector<std::string> strings = {kFacet};
+    strings.insert(strings.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& s : strings) argv.push_back(s.data());
+    argv.push_back(nullptr);
+    const std::string out_path = io_dir_ + "/stdout", err_path = io_dir_ + "/stderr";
+
+    auto start = std::chrono::steady_clock::now();
+    pid_t pid = fork();
+    if (pid == 0) {
+      // Only async-signal-safe calls between fork and exec.
+      int in = open("/dev/null", O_RDONLY);
+      int out = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (in < 0 || out < 0 || err < 0 || chdir(dir_.c_str()) != 0) _exit(126);
+      dup2(in, 0);
+      dup2(out, 1);
+      dup2(err, 2);
+      alarm(60);  // a hung facet fails the test instead of hanging the suite
+      execv(kFacet, argv.data());
+      _exit(127);
+    }
+    RunResult result;
+    if (pid < 0) {
+      ADD_FAILURE() << "fork failed: " << std::strerror(errno);
+      return result;
+    }
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    result.out = read_bytes(out_path);
+    result.err = read_bytes(err_path);
+    return result;
+  }
+
+  static std::string describe(const std::vector<std::string>& args, const RunResult& r) {
+    std::string command = "facet";
+    for (const std::string& a : args) command += " " + a;
+    return "command: " + command + "\nexit code: " + std::to_string(r.exit_code) + "\nstdout: [" +
+           r.out.substr(0, 2000) + "]\nstderr: [" + r.err.substr(0, 2000) + "]";
+  }
+
+  // Bad input: exit 2, stderr exactly one line starting with `prefix` ("error: FILE[:LINE]: "
+  // or just "error: "), nothing on stdout, and no file created in the working folder (neither
+  // the output nor a temporary).
+  RunResult expect_input_error(const std::vector<std::string>& args, const std::string& prefix) {
+    std::set<std::string> before = listing();
+    RunResult r = run(args);
+    EXPECT_EQ(r.exit_code, 2) << describe(args, r);
+    EXPECT_TRUE(is_one_line(r.err)) << "stderr must be exactly one line\n" << describe(args, r);
+    EXPECT_TRUE(starts_with(r.err, prefix)) << "expected prefix: " << prefix << "\n"
+                                            << describe(args, r);
+    EXPECT_EQ(r.out, "") << describe(args, r);
+    EXPECT_EQ(listing(), before) << "facet left files behind\n" << describe(args, r);
+    return r;
+  }
+
+  // A problem that still allows a picture: exit 0, the PNG written and nothing else created,
+  // every stderr line a located warning, one of them starting with `warning_prefix` and
+  // mentioning `mention`. Then the same with --strict: exit 2, one error line at the same place,
+  // no output.
+  void expect_warning(const std::string& input, const std::vector<std::string>& extra,
+                      const std::string& warning_prefix, const std::string& mention) {
+    std::vector<std::string> args = {"render", input, "-o", "out.png", "--size", "32x24"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    std::set<std::string> expected = listing();
+    expected.insert("out.png");
+    RunResult r = run(args);
+    EXPECT_EQ(r.exit_code, 0) << describe(args, r);
+    EXPECT_TRUE(is_png(path("out.png"))) << describe(args, r);
+    EXPECT_EQ(listing(), expected) << describe(args, r);
+    bool found = false;
+    for (const std::string& line : lines_of(r.err)) {
+      EXPECT_TRUE(has_located_format(line, "warning: ")) << "not a warning line: " << line;
+      found =
+          found || (starts_with(line, warning_prefix) && line.find(mention) != std::string::npos);
+    }
+    EXPECT_TRUE(found) << "expected a warning starting " << warning_prefix << " mentioning "
+                       << mention << "\n"
+                       << describe(args, r);
+
+    args[3] = "strict.png";
+    args.push_back("--strict");
+    std::string error_prefix = "error: " + warning_prefix.substr(std::strlen("warning: "));
+    RunResult s = expect_input_error(args, error_prefix);
+    EXPECT_NE(s.err.find(mention), std::string::npos) << describe(args, s);
+  }
+
+  std::string dir_, io_dir_;
+};
+
+// Three vertices and a triangle; `face` replaces the "f" line.
+std::string triangle_obj(const std::string& face = "f 1 2 3") {
+  return "v 0 0 0\nv 1 0 0\nv 0 1 0\n" + face + "\n";
+}
+
+// A scene of one textured cube; map_kd is on line 6.
+std::string textured_scene(const std::string& map_kd) {
+  return "{\n"
+         "  \"image\": {\"width\": 32, \"height\": 24},\n"
+         "  \"objects\": [\n"
+         "    {\"primitive\": \"cube\",\n"
+         "     \"rotate\": [30, 40, 0],\n"
+         "     \"material\": {\"map_kd\": \"" +
+         map_kd +
+         "\"}}\n"
+         "  ]\n"
+         "}\n";
+}
+
+// ---- Bad input: exit 2, one error line, nothing written -------------------------------------
+
+TEST_F(CliTest, ObjVertexIndexOutOfRangeNamesFileAndLine) {
+  write("tri.obj", "# a triangle\n" + triangle_obj("f 1 2 4"));
+  expect_input_error({"render", "tri.obj", "-o", "out.png"}, "error: tri.obj:5: ");
+}
+
+TEST_F(CliTest, ObjNonNumericCoordinateNamesFileAndLine) {
+  write("tri.obj", "v 0 0 0\nv 1 abc 0\nv 0 1 0\nf 1 2 3\n");
+  expect_input_error({"render", "tri.obj", "-o", "out.png"}, "error: tri.obj:2: ");
+}
+
+TEST_F(CliTest, ObjNanCoordinateNamesFileAndLine) {
+  write("tri.obj", "v 0 0 0\nv 1 0 0\nv 0 nan 0\nf 1 2 3\n");
+  expect_input_error({"render", "tri.obj", "-o", "out.png"}, "error: tri.obj:3: ");
+}
+
+TEST_F(CliTest, SceneUnknownKeyNamesItsLine) {
+  write("scene.json",
+        "{\n"
+        "  \"camera\": {\"fov_y\": 60},\n"
+        "  \"image\": {\"width\": 32, \"height\": 24},\n"
+        "  \"lihgts\": []\n"
+        "}\n");
+  expect_input_error({"render", "scene.json", "-o", "out.png"},
+                     "error: scene.json:4: unknown key \"lihgts\"");
+}
+
+TEST_F(CliTest, SceneWrongTypeNamesItsLine) {
+  write("scene.json",
+        "{\n"
+        "  \"camera\": {\n"
+        "    \"position\": [0, 0, 5],\n"
+        "    \"fov_y\": \"wide\"\n"
+        "  }\n"
+        "}\n");
+  RunResult r =
+      expect_input_error({"render", "scene.json", "-o", "out.png"}, "error: scene.json:4: ");
+  EXPECT_NE(r.err.find("fov_y"), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, SceneInvalidJsonNamesItsLine) {
+  write("scene.json",
+        "{\n"
+        "  \"camera\": {\n"
+        "    \"fov_y\": 60,\n"
+        "    \"near\": @\n"
+        "  }\n"
+        "}\n");
+  expect_input_error({"render", "scene.json", "-o", "out.png"}, "error: scene.json:4: ");
+}
+
+TEST_F(CliTest, SceneImageWidthZeroAndOverLimit) {
+  for (const char* width : {"0", "20000"}) {
+    SCOPED_TRACE(width);
+    write("scene.json", std::string("{\n  \"image\": {\n    \"height\": 10,\n    \"width\": ") +
+                            width + "\n  }\n}\n");
+    expect_input_error({"render", "scene.json", "-o", "out.png"}, "error: scene.json:4: ");
+  }
+}
+
+TEST_F(CliTest, SizeFlagZeroAndOverLimit) {
+  for (const char* size : {"0x10", "20000x10", "10x0", "10x20000"}) {
+    SCOPED_TRACE(size);
+    RunResult r =
+        expect_input_error({"render", "demo", "-o", "out.png", "--size", size}, "error: ");
+    EXPECT_NE(r.err.find("size"), std::string::npos) << r.err;
+  }
+}
+
+TEST_F(CliTest, MaxImageSizeFlagLowersTheLimit) {
+  write("tri.obj", triangle_obj());
+  expect_input_error(
+      {"render", "tri.obj", "-o", "out.png", "--size", "64x48", "--max-image-size", "32"},
+      "error: ");
+}
+
+// The limit flags bind the built-in demo scene as they bind a loaded file.
+TEST_F(CliTest, LimitFlagsApplyToTheDemoScene) {
+  expect_input_error(
+      {"render", "demo", "-o", "out.png", "--size", "64x48", "--max-image-size", "32"}, "error: ");
+  expect_input_error({"render", "demo", "-o", "out.png", "--size", "8x8", "--msaa", "8", "--ssaa",
+                      "2", "--max-samples", "16"},
+                     "error: ");
+  expect_input_error({"render", "demo", "-o", "out.png", "--size", "8x8", "--max-triangles", "10"},
+                     "error: ");
+}
+
+TEST_F(CliTest, FaceCountOverLimitIsRejectedQuickly) {
+  // 10^7 degenerate faces over one vertex: 80 MB that must be refused by the pre-scan, before
+  // any per-triangle allocation, well within a second.
+  {
+    std::string block;
+    for (int i = 0; i < 100'000; ++i) block += "f 1 1 1\n";
+    std::ofstream out(path("huge.obj"), std::ios::binary);
+    out << "v 0 0 0\n";
+    for (int i = 0; i < 100; ++i) out << block;
+    ASSERT_TRUE(out.good());
+  }
+  RunResult r = expect_input_error({"render", "huge.obj", "-o", "out.png"}, "error: huge.obj:");
+  EXPECT_NE(r.err.find("triangle"), std::string::npos) << r.err;
+  EXPECT_LT(r.wall_s, 1.0);
+  fs::remove(path("huge.obj"));
+}
+
+TEST_F(CliTest, MaxTrianglesFlagRejectsASmallFile) {
+  std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n";
+  for (int i = 0; i < 12; ++i) obj += i % 2 ? "f 1 2 3\n" : "f 2 4 3\n";
+  write("small.obj", obj);
+  expect_input_error({"render", "small.obj", "-o", "out.png", "--max-triangles", "10"},
+                     "error: small.obj:");
+  // Within the limit it renders.
+  RunResult r =
+      run({"render", "small.obj", "-o", "out.png", "--size", "16x16", "--max-triangles", "12"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST_F(CliTest, MissingInputFile) {
+  expect_input_error({"render", "missing.obj", "-o", "out.png"}, "error: missing.obj");
+  expect_input_error({"render", "missing.json", "-o", "out.png"}, "error: missing.json");
+  expect_input_error({"info", "missing.obj"}, "error: missing.obj");
+}
+
+TEST_F(CliTest, MissingMeshInsideASceneNamesTheMesh) {
+  write("scene.json", "{\"objects\": [{\"mesh\": \"models/gone.obj\"}]}\n");
+  RunResult r = expect_input_error({"render", "scene.json", "-o", "out.png"}, "error: ");
+  EXPECT_NE(r.err.find("gone.obj"), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, UnknownFlag) {
+  expect_input_error({"render", "demo", "-o", "out.png", "--no-such-flag"}, "error: ");
+  expect_input_error({"--no-such-flag"}, "error: ");
+  expect_input_error({"bench", "demo", "--frames", "1", "--bogus", "3"}, "error: ");
+}
+
+TEST_F(CliTest, MissingRequiredOutput) {
+  expect_input_error({"render", "demo"}, "error: ");
+}
+
+TEST_F(CliTest, UnknownOutputExtension) {
+  expect_input_error({"render", "demo", "-o", "out.bmp"}, "error: out.bmp");
+  expect_input_error({"render", "demo", "-o", "out"}, "error: out");
+  // A bad side output is found before anything is written, the PNG included.
+  expect_input_error({"render", "demo", "-o", "out.png", "--depth", "d.exr"}, "error: d.exr");
+  expect_input_error({"render", "demo", "-o", "out.png", "--linear", "l.tiff"}, "error: l.tiff");
+}
+
+TEST_F(CliTest, Msaa3IsRejected) {
+  RunResult r = expect_input_error(
+      {"render", "demo", "-o", "out.png", "--size", "8x8", "--msaa", "3"}, "error: ");
+  EXPECT_NE(r.err.find("msaa"), std::string::npos) << r.err;
+  write("scene.json", "{\n  \"render\": {\n    \"msaa\": 3\n  }\n}\n");
+  expect_input_error({"render", "scene.json", "-o", "out.png"}, "error: scene.json:3: ");
+}
+
+TEST_F(CliTest, UnwritableOutputIsExitCodeOne) {
+  // Not bad input: an I/O failure (SPEC §2 exit code 1), still one error line.
+  RunResult r = run({"render", "demo", "-o", "no/such/folder/out.png", "--size", "8x8"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_TRUE(is_one_line(r.err) && starts_with(r.err, "error: ")) << r.err;
+}
+
+// ---- Warnings: exit 0 with a picture; --strict makes them errors --------------------------
+
+TEST_F(CliTest, MissingTextureWarns) {
+  write("scene.json", textured_scene("nothere.png"));
+  expect_warning("scene.json", {}, "warning: ", "nothere.png");
+}
+
+TEST_F(CliTest, TruncatedTgaTextureWarns) {
+  FACET_REQUIRE_ASSETS_OR_SKIP();
+  std::string tga = read_bytes(facet::test::shared_path("assets/tinyrenderer_floor_grid/grid.tga"));
+  ASSERT_GT(tga.size(), 10'000u);
+  write("grid.tga", tga.substr(0, 5000));
+  write("scene.json", textured_scene("grid.tga"));
+  expect_warning("scene.json", {}, "warning: ", "grid.tga");
+}
+
+TEST_F(CliTest, TruncatedPngTextureWarns) {
+  FACET_REQUIRE_ASSETS_OR_SKIP();
+  std::string png = read_bytes(facet::test::shared_path("assets/spot/spot_texture.png"));
+  ASSERT_GT(png.size(), 10'000u);
+  write("spot.png", png.substr(0, png.size() / 2));
+  write("scene.json", textured_scene("spot.png"));
+  expect_warning("scene.json", {}, "warning: ", "spot.png");
+}
+
+// Finds the first IDAT chunk of a PNG: offset of its data and its length.
+bool find_idat(const std::string& png, size_t& data_offset, uint32_t& length) {
+  size_t p = 8;
+  while (p + 12 <= png.size()) {
+    auto byte = [&](size_t i) { return uint32_t(uint8_t(png[i])); };
+    length = byte(p) << 24 | byte(p + 1) << 16 | byte(p + 2) << 8 | byte(p + 3);
+    if (png.compare(p + 4, 4, "IDAT") == 0) {
+      data_offset = p + 8;
+      return data_offset + length + 4 <= png.size();
+    }
+    p += 12 + size_t(length);
+  }
+  return false;
+}
+
+TEST_F(CliTest, CorruptPngTextureWarns) {
+  FACET_REQUIRE_ASSETS_OR_SKIP();
+  std::string png = read_bytes(facet::test::shared_path("assets/spot/spot_texture.png"));
+  size_t offset = 0;
+  uint32_t length = 0;
+  ASSERT_TRUE(find_idat(png, offset, length));
+  // One flipped byte inside the compressed data: the chunk's CRC no longer matches.
+  std::string data_flipped = png;
+  data_flipped[offset + length / 2] ^= 0x55;
+  write("spot.png", data_flipped);
+  write("scene.json", textured_scene("spot.png"));
+  expect_warning("scene.json", {}, "warning: ", "spot.png");
+}
+
+TEST_F(CliTest, PngWithBadIdatCrcWarns) {
+  FACET_REQUIRE_ASSETS_OR_SKIP();
+  std::string png = read_bytes(facet::test::shared_path("assets/spot/spot_texture.png"));
+  size_t offset = 0;
+  uint32_t length = 0;
+  ASSERT_TRUE(find_idat(png, offset, length));
+  // The data intact, only the stored CRC wrong: detectable by the CRC alone.
+  std::string crc_flipped = png;
+  crc_flipped[offset + length] ^= 0x01;
+  write("spot.png", crc_flipped);
+  write("scene.json", textured_scene("spot.png"));
+  expect_warning("scene.json", {}, "warning: ", "spot.png");
+}
+
+TEST_F(CliTest, ObjNormalIndexOutOfRangeWarns) {
+  write("tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\n# face\nf 1//1 2//5 3//1\n");
+  expect_warning("tri.obj", {}, "warning: tri.obj:6: ", "normal");
+}
+
+TEST_F(CliTest, ObjUvIndexOutOfRangeWarns) {
+  write("tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/9 3/1\n");
+  expect_warning("tri.obj", {}, "warning: tri.obj:5: ", "uv");
+}
+
+TEST_F(CliTest, MissingMtlWarns) {
+  write("tri.obj", "# no library here\nmtllib missing.mtl\n" + triangle_obj());
+  expect_warning("tri.obj", {}, "warning: tri.obj:2: ", "missing.mtl");
+}
+
+TEST_F(CliTest, InfoListsWarnings) {
+  write("tri.obj", "mtllib missing.mtl\n" + triangle_obj());
+  RunResult r = run({"info", "tri.obj"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("missing.mtl"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("triangles: 1"), std::string::npos) << r.out;
+  expect_input_error({"info", "tri.obj", "--strict"}, "error: tri.obj:1: ");
+}
+
+// ---- Determinism ---------------------------------------------------------------------------
+
+TEST_F(CliTest, RendersAreByteIdentical) {
+  RunResult a = run({"render", "demo", "-o", "a.png"});
+  RunResult b = run({"render", "demo", "-o", "b.png"});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  std::string a_bytes = read_bytes(path("a.png"));
+  EXPECT_TRUE(is_png(path("a.png")));
+  EXPECT_TRUE(a_bytes == read_bytes(path("b.png"))) << "two runs gave different files";
+  EXPECT_EQ(listing(), (std::set<std::string>{"a.png", "b.png"}));
+}
+
+TEST_F(CliTest, ThreadCountDoesNotChangeTheImage) {
+  RunResult one = run({"render", "demo", "-o", "t1.png", "--threads", "1"});
+  RunResult two = run({"render", "demo", "-o", "t2.png", "--threads", "2"});
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_TRUE(read_bytes(path("t1.png")) == read_bytes(path("t2.png")))
+      << "--threads 1 and --threads 2 differ";
+}
+
+// ---- Side outputs ----------------------------------------------------------------------------
+
+// A parsed .npy (version 1.0, '<f4', C order) or .pfm file.
+struct FloatImage {
+  int width = 0, height = 0, channels = 0;
+  std::vector<float> pixels;  // rows top first, whichever the file's order
+};
+
+FloatImage read_npy(const std::string& path) {
+  FloatImage image;
+  std::string bytes = read_bytes(path);
+  EXPECT_GE(bytes.size(), 10u);
+  if (bytes.size() < 10) return image;
+  EXPECT_EQ(bytes.substr(0, 8), std::string("\x93NUMPY\x01\x00", 8));
+  size_t header_length = uint8_t(bytes[8]) | size_t(uint8_t(bytes[9])) << 8;
+  size_t data_offset = 10 + header_length;
+  EXPECT_EQ(data_offset % 64, 0u) << "npy header must pad the data to 64 bytes";
+  std::string header = bytes.substr(10, header_length);
+  EXPECT_TRUE(!header.empty() && header.back() == '\n') << header;
+  EXPECT_NE(header.find("'descr': '<f4'"), std::string::npos) << header;
+  EXPECT_NE(header.find("'fortran_order': False"), std::string::npos) << header;
+  int h = 0, w = 0, c = 0;
+  size_t shape = header.find("'shape': (");
+  EXPECT_NE(shape, std::string::npos) << header;
+  if (shape == std::string::npos) return image;
+  const char* s = header.c_str() + shape + std::strlen("'shape': (");
+  if (std::sscanf(s, "%d, %d, %d)", &h, &w, &c) == 3) {
+    image.channels = c;
+  } else if (std::sscanf(s, "%d, %d)", &h, &w) == 2) {
+    image.channels = 1;
+  } else {
+    ADD_FAILURE() << "bad shape in " << header;
+    return image;
+  }
+  image.width = w;
+  image.height = h;
+  size_t count = size_t(w) * h * image.channels;
+  EXPECT_EQ(bytes.size(), data_offset + count * 4) << path;
+  if (bytes.size() != data_offset + count * 4) return image;
+  image.pixels.resize(count);
+  std::memcpy(image.pixels.data(), bytes.data() + data_offset, count * 4);
+  return image;
+}
+
+FloatImage read_pfm(const std::string& path) {
+  FloatImage image;
+  std::string bytes = read_bytes(path);
+  // "PF" (RGB) or "Pf" (grey), then width height, then the scale (negative = little-endian),
+  // each ended by one whitespace character.
+  char kind[3] = {};
+  int w = 0, h = 0, consumed = 0;
+  float scale = 0;
+  if (std::sscanf(bytes.c_str(), "%2s %d %d %f%n", kind, &w, &h, &scale, &consumed) != 4) {
+    ADD_FAILURE() << "bad PFM header in " << path;
+    return image;
+  }
+  EXPECT_LT(scale, 0.0f) << "facet writes little-endian PFM";
+  image.channels = std::string(kind) == "PF" ? 3 : std::string(kind) == "Pf" ? 1 : 0;
+  EXPECT_NE(image.channels, 0) << kind;
+  image.width = w;
+  image.height = h;
+  size_t data_offset = size_t(consumed) + 1;
+  size_t count = size_t(w) * h * image.channels;
+  EXPECT_EQ(bytes.size(), data_offset + count * 4) << path;
+  if (bytes.size() != data_offset + count * 4 || image.channels == 0) return image;
+  image.pixels.resize(count);
+  // Rows bottom first in the file; flip to top first.
+  size_t row = size_t(w) * image.channels;
+  for (int y = 0; y < h; ++y)
+    std::memcpy(&image.pixels[size_t(h - 1 - y) * row], bytes.data() + data_offset + y * row * 4,
+                row * 4);
+  return image;
+}
+
+TEST_F(CliTest, DepthAndLinearOutputs) {
+  RunResult r = run({"render", "demo", "-o", "a.png", "--size", "64x48", "--depth", "d.npy",
+                     "--linear", "l.pfm"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  RunResult s = run({"render", "demo", "-o", "b.png", "--size", "64x48", "--depth", "d.pfm",
+                     "--linear", "l.npy"});
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  EXPECT_EQ(listing(),
+            (std::set<std::string>{"a.png", "b.png", "d.npy", "d.pfm", "l.npy", "l.pfm"}));
+
+  FloatImage depth_npy = read_npy(path("d.npy")), depth_pfm = read_pfm(path("d.pfm"));
+  FloatImage linear_npy = read_npy(path("l.npy")), linear_pfm = read_pfm(path("l.pfm"));
+  for (const FloatImage* image : {&depth_npy, &depth_pfm, &linear_npy, &linear_pfm}) {
+    EXPECT_EQ(image->width, 64);
+    EXPECT_EQ(image->height, 48);
+  }
+  EXPECT_EQ(depth_npy.channels, 1);
+  EXPECT_EQ(depth_pfm.channels, 1);
+  EXPECT_EQ(linear_npy.channels, 3);
+  EXPECT_EQ(linear_pfm.channels, 3);
+
+  // Same frame both times, so the two orders must agree once the PFM's rows are flipped.
+  EXPECT_TRUE(depth_npy.pixels == depth_pfm.pixels) << ".npy top first vs .pfm bottom first";
+  EXPECT_TRUE(linear_npy.pixels == linear_pfm.pixels) << ".npy top first vs .pfm bottom first";
+  int out_of_range = 0;
+  for (float d : depth_npy.pixels) out_of_range += !(d >= 0.0f && d <= 1.0f);
+  EXPECT_EQ(out_of_range, 0) << "window depth must lie in [0, 1]";
+  int bad_linear = 0;
+  for (float c : linear_npy.pixels) bad_linear += !(std::isfinite(c) && c >= 0.0f);
+  EXPECT_EQ(bad_linear, 0) << "linear colour must be finite and non-negative";
+}
+
+TEST_F(CliTest, StatsPrintsOneJsonObject) {
+  RunResult r = run({"render", "demo", "-o", "a.png", "--size", "32x24", "--stats"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_TRUE(is_one_line(r.out)) << r.out;
+  nlohmann::json stats = nlohmann::json::parse(r.out, nullptr, false);
+  ASSERT_TRUE(stats.is_object()) << r.out;
+}
+
+TEST_F(CliTest, BenchPrintsOneJsonObject) {
+  std::vector<std::string> args = {"bench",    "demo", "--frames", "3",
+                                   "--warmup", "1",    "--size",   "160x90"};
+  RunResult r = run(args);
+  ASSERT_EQ(r.exit_code, 0) << describe(args, r);
+  ASSERT_TRUE(is_one_line(r.out)) << "stdout must be one JSON object on one line\n"
+                                  << describe(args, r);
+  nlohmann::json bench = nlohmann::json::parse(r.out, nullptr, false);
+  ASSERT_TRUE(bench.is_object()) << r.out;
+  for (const char* key :
+       {"frames", "width", "height", "triangles", "threads", "median_ms", "min_ms"}) {
+    ASSERT_TRUE(bench.contains(key) && bench[key].is_number()) << key << " in " << r.out;
+  }
+  EXPECT_EQ(bench["frames"], 3);
+  EXPECT_EQ(bench["width"], 160);
+  EXPECT_EQ(bench["height"], 90);
+  EXPECT_GT(bench["triangles"].get<double>(), 0);
+  EXPECT_GE(bench["threads"].get<double>(), 1);
+  EXPECT_GE(bench["min_ms"].get<double>(), 0);
+  EXPECT_LE(bench["min_ms"].get<double>(), bench["median_ms"].get<double>());
+  ASSERT_TRUE(bench.contains("stages_median_ms") && bench["stages_median_ms"].is_object()) << r.out;
+  const nlohmann::json& stages = bench["stages_median_ms"];
+  for (const char* stage : {"vertex", "setup", "bin", "raster", "shade", "resolve", "shadow"}) {
+    ASSERT_TRUE(stages.contains(stage) && stages[stage].is_number()) << stage << " in " << r.out;
+    EXPECT_GE(stages[stage].get<double>(), 0) << stage;
+  }
+  // Nothing but the JSON: no image written.
+  EXPECT_TRUE(listing().empty());
+}
+
+TEST_F(CliTest, BenchRejectsZeroFrames) {
+  expect_input_error({"bench", "demo", "--frames", "0", "--size", "8x8"}, "error: ");
+}
+
+TEST_F(CliTest, VersionMentionsTheVersion) {
+  RunResult r = run({"--version"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find(facet::version()), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(facet::build_type()), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("CUDA"), std::string::npos) << r.out;
+}
+
+TEST_F(CliTest, HelpExitsZero) {
+  RunResult r = run({"render", "--help"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  // SPEC §2: every limit is settable by a flag listed in --help.
+  for (const char* flag : {"--size", "--msaa", "--strict", "--depth", "--linear", "--max-triangles",
+                           "--max-file-size", "--max-texture-size", "--max-image-size"})
+    EXPECT_NE(r.out.find(flag), std::string::npos) << flag << " missing from render --help";
+  for (const char* sub : {"bench", "info"}) {
+    RunResult h = run({sub, "--help"});
+    EXPECT_EQ(h.exit_code, 0) << sub << ": " << h.err;
+    EXPECT_FALSE(h.out.empty()) << sub;
+  }
+}
+
+TEST_F(CliTest, InfoDemo) {
+  RunResult r = run({"info", "demo"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("triangles:"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err, "");
+}
+
+}  // namespace
