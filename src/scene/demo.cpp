@@ -17,6 +17,9 @@ std::unique_ptr<SceneData> make_demo_scene(const LoadOptions& options) {
   scene->camera.far_plane = 60.0f;
   scene->options.background = {0.02f, 0.025f, 0.04f};
   scene->options.filter = TextureFilter::kTrilinear;
+  scene->options.shadows = ShadowMode::kMap;
+  scene->options.shadow_map_size = 2048;
+  scene->options.msaa = 4;
   scene->ambient = glm::vec3(0.03f, 0.03f, 0.035f);
 
   scene->textures.push_back(make_checker_texture());
