@@ -19,7 +19,7 @@ class FrameRenderer {
   VisibilityBuffer visibility_;
   std::vector<glm::vec3> linear_;
   ShadowWork shadow_work_;
-  std::vector<ShadowMap> shadow_maps_;
+  ShadowMapSet shadow_maps_;
 };
 
 // Checks the options against SPEC's ranges and this build's abilities (throws InputError).

@@ -76,7 +76,7 @@ glm::vec3 shade_pixel(const ShadeInputs& in, uint32_t id, int x, int y) {
   glm::vec3 to_eye = in.view->eye - position;
   float eye_distance = glm::length(to_eye);
   surface.to_eye = eye_distance > 0.0f ? to_eye / eye_distance : surface.normal;
-  return shade_blinn_phong(surface, in.scene->lights, in.scene->ambient, in.shadow_maps);
+  return shade_blinn_phong(surface, in.scene->lights, in.scene->ambient, in.shadows);
 }
 
 }  // namespace

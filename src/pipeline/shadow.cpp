@@ -8,12 +8,12 @@
 namespace facet {
 
 void run_shadow_maps(const SceneData& scene, int size, int threads, ShadowWork& work,
-                     std::vector<ShadowMap>& maps) {
+                     ShadowMapSet& set) {
   glm::vec3 lo, hi;
   scene.world_bounds(lo, hi);
-  maps.resize(scene.lights.size());
+  set.maps.resize(scene.lights.size());
   for (size_t l = 0; l < scene.lights.size(); ++l) {
-    ShadowMap& map = maps[l];
+    ShadowMap& map = set.maps[l];
     map = plan_shadow_map(scene.lights[l], size, lo, hi);
     for (ShadowFace& face : map.faces) {
       FrameView view;

@@ -55,7 +55,7 @@ struct ShadeInputs {
   TextureFilter filter;
   int anisotropy;
   glm::vec3 background;
-  const std::vector<ShadowMap>* shadow_maps;  // one per light, or null: no shadows
+  const ShadowSource* shadows;  // null: shadows off
 };
 void run_shade_tile(int tile, const TileBins& bins, const ShadeInputs& in,
                     std::vector<glm::vec3>& linear);
@@ -70,7 +70,7 @@ struct ShadowWork {
   VisibilityBuffer visibility;
 };
 void run_shadow_maps(const SceneData& scene, int size, int threads, ShadowWork& work,
-                     std::vector<ShadowMap>& maps);
+                     ShadowMapSet& maps);
 
 // resolve.cpp: averages ssaa×ssaa blocks, applies exposure and sRGB, and writes the nearest
 // covered depth per output pixel, for output rows [row_begin, row_end) of a framebuffer that

@@ -53,7 +53,7 @@ glm::vec3 light_irradiance(const Light& light, glm::vec3 position, glm::vec3& to
 }
 
 glm::vec3 shade_blinn_phong(const SurfaceSample& s, const std::vector<Light>& lights,
-                            glm::vec3 ambient, const std::vector<ShadowMap>* shadow_maps) {
+                            glm::vec3 ambient, const ShadowSource* shadows) {
   glm::vec3 radiance = s.emission + ambient * s.albedo;
   // (Ns+8)/(8π) normalises the Blinn-Phong lobe so that it reflects no more than it receives.
   float specular_norm = (s.shininess + 8.0f) / (8.0f * kPi);
@@ -63,8 +63,8 @@ glm::vec3 shade_blinn_phong(const SurfaceSample& s, const std::vector<Light>& li
     glm::vec3 irradiance = light_irradiance(lights[i], s.position, l);
     float n_dot_l = glm::dot(s.normal, l);
     if (n_dot_l <= 0.0f || irradiance == glm::vec3(0.0f)) continue;
-    if (shadow_maps) {
-      float visibility = shadow_visibility((*shadow_maps)[i], s.position);
+    if (shadows) {
+      float visibility = shadows->visibility(i, s.position, s.normal);
       if (visibility == 0.0f) continue;
       irradiance *= visibility;
     }

@@ -32,8 +32,8 @@ SurfaceSample evaluate_material(const Material& material, const std::vector<Text
 glm::vec3 light_irradiance(const Light& light, glm::vec3 position, glm::vec3& to_light);
 
 // L = Ke + ambient ⊙ a + Σ V_i E_i C_i [a/π + Ks (Ns+8)/(8π) max(0, n·h)^Ns] max(0, n·l).
-// V_i comes from shadow_maps[i] when shadow_maps is given (one per light), else V_i = 1.
+// V_i comes from `shadows` when given, else V_i = 1 (shadows off).
 glm::vec3 shade_blinn_phong(const SurfaceSample& surface, const std::vector<Light>& lights,
-                            glm::vec3 ambient, const std::vector<ShadowMap>* shadow_maps);
+                            glm::vec3 ambient, const ShadowSource* shadows);
 
 }  // namespace facet

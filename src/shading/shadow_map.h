@@ -13,6 +13,14 @@
 
 namespace facet {
 
+// Where the visibility V_i of SPEC §5 comes from: shadow maps (below) or rays (ray_shadows.h).
+class ShadowSource {
+ public:
+  virtual ~ShadowSource() = default;
+  // V ∈ [0, 1] of light `light` (index into SceneData::lights) at world point p with normal n.
+  virtual float visibility(size_t light, glm::vec3 p, glm::vec3 n) const = 0;
+};
+
 struct ShadowFace {
   glm::mat4 view_projection{1.0f};
   glm::vec3 forward{0.0f}, right{0.0f}, up{0.0f};  // cube faces: the face's axes, for taps
@@ -40,5 +48,14 @@ constexpr float kShadowBiasConstantOrthographic = 2e-4f;
 // Visibility in [0, 1] of world point p: the fraction of 3×3 taps around its texel whose stored
 // depth is not nearer the light than p.
 float shadow_visibility(const ShadowMap& map, glm::vec3 p);
+
+// One map per light of the scene, as a ShadowSource.
+class ShadowMapSet : public ShadowSource {
+ public:
+  std::vector<ShadowMap> maps;
+  float visibility(size_t light, glm::vec3 p, glm::vec3) const override {
+    return shadow_visibility(maps[light], p);
+  }
+};
 
 }  // namespace facet
