@@ -48,7 +48,8 @@ void validate_options(const RenderOptions& o, const Limits& limits) {
          " pixels on a side");
   if (o.anisotropy < 1 || o.anisotropy > 16) fail("anisotropy must be in 1..16");
   if (o.threads < 0) fail("threads must be 0 (all cores) or more");
-  if (o.shadows == ShadowMode::kRay) fail("shadows \"ray\" are not implemented in this build yet");
+  if (o.shadows == ShadowMode::kRay && !kRayShadowsAvailable)
+    fail("ray shadows need Embree, which this build lacks");
   if (o.shadow_map_size < 16 || o.shadow_map_size > 16384) fail("shadow map size must be in 16..16384");
   if (!(o.exposure >= 0.0f) || !std::isfinite(o.exposure)) fail("exposure must be finite and >= 0");
 }
@@ -73,8 +74,16 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
   view.view_projection = projection * view_matrix;
 
   Clock::time_point t = Clock::now();
-  const bool shadows = options.shadows == ShadowMode::kMap && !scene.lights.empty();
-  if (shadows) run_shadow_maps(scene, options.shadow_map_size, stats.threads, shadow_work_, shadow_maps_);
+  const bool shadows = options.shadows != ShadowMode::kOff && !scene.lights.empty();
+  const ShadowSource* shadow_source = nullptr;
+  if (shadows && options.shadows == ShadowMode::kMap) {
+    run_shadow_maps(scene, options.shadow_map_size, stats.threads, shadow_work_, shadow_maps_);
+    shadow_source = &shadow_maps_;
+  } else if (shadows) {
+    // The BVH is kept while the scene's geometry stays the same (RayShadows::update).
+    ray_shadows_.update(scene, stats.threads);
+    shadow_source = &ray_shadows_;
+  }
   stats.shadow_ms = elapsed_ms(t);
 
   t = Clock::now();
@@ -108,7 +117,7 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
 
   ShadeInputs inputs{&scene,        &view,          &vertices_,       &sources_,
                      &triangles_,   &visibility_,   options.filter,   options.anisotropy,
-                     to_vec3(options.background), shadows ? &shadow_maps_ : nullptr};
+                     to_vec3(options.background), shadow_source};
   t = Clock::now();
   parallel_for(tiles, stats.threads,
                [&](int tile) { run_shade_tile(tile, bins_, inputs, linear_); });

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "pipeline/stages.h"
+#include "shading/ray_shadows.h"
 
 namespace facet {
 
@@ -20,6 +21,7 @@ class FrameRenderer {
   std::vector<glm::vec3> linear_;
   ShadowWork shadow_work_;
   ShadowMapSet shadow_maps_;
+  RayShadows ray_shadows_;
 };
 
 // Checks the options against SPEC's ranges and this build's abilities (throws InputError).

@@ -5,56 +5,14 @@
 
 #include <random>
 
-#include "pipeline/raster.h"
-#include "pipeline/stages.h"
+#include "pipeline/screen_scene.h"
 
 namespace facet {
 namespace {
 
-constexpr int kSize = 64;
-
-struct Coverage {
-  int width, height, samples;
-  std::vector<int> hits;  // per sample
-  int at(int x, int y, int s = 0) const { return hits[(size_t(y) * width + x) * samples + s]; }
-};
-
-struct TestScene {
-  FrameView view;
-  VertexBuffer vertices;
-  std::vector<SourceTriangle> triangles;
-
-  explicit TestScene(int width = kSize, int height = kSize, int samples = 1,
-                     CullMode cull = CullMode::kNone) {
-    view.width = width;
-    view.height = height;
-    view.samples = samples;
-    view.cull = cull;
-  }
-  // A vertex at pixel position (x, y) (y down), NDC depth z, with clip w (any positive w gives
-  // the same screen position).
-  uint32_t vertex(double x, double y, double z = 0.0, double w = 1.0) {
-    double x_ndc = 2.0 * x / view.width - 1.0, y_ndc = 1.0 - 2.0 * y / view.height;
-    vertices.clip.push_back(glm::vec4(float(x_ndc * w), float(y_ndc * w), float(z * w), float(w)));
-    return uint32_t(vertices.clip.size() - 1);
-  }
-  void clip_vertex(glm::vec4 clip) { vertices.clip.push_back(clip); }
-  void triangle(uint32_t a, uint32_t b, uint32_t c) { triangles.push_back({{a, b, c}, 0, false}); }
-
-  Coverage rasterize() {
-    std::vector<TriangleSetup> setups;
-    run_setup(vertices, triangles, view, setups);
-    Coverage coverage{view.width, view.height, view.samples, {}};
-    coverage.hits.assign(size_t(view.width) * view.height * view.samples, 0);
-    for (const TriangleSetup& t : setups) {
-      rasterize_triangle(t, 0, 0, view.width - 1, view.height - 1, sample_pattern(view.samples),
-                         [&](int x, int y, int s, float) {
-                           ++coverage.hits[(size_t(y) * view.width + x) * view.samples + s];
-                         });
-    }
-    return coverage;
-  }
-};
+using test::Coverage;
+using test::TestScene;
+constexpr int kSize = test::kScreenSize;
 
 // Counter-clockwise on screen-with-y-up is front; on our y-down pixel grid that is clockwise.
 TEST(Coverage, TopLeftRuleRectangleThroughPixelCentres) {
@@ -83,7 +41,7 @@ TEST(Coverage, TopLeftRuleTriangles) {
   // pixels with i + j < 4 for offsets i, j ≥ 0 from (1, 1): 4 + 3 + 2 + 1 = 10.
   {
     TestScene scene;
-    scene.triangle(scene.vertex(1.5, 1.5), scene.vertex(5.5, 1.5), scene.vertex(1.5, 5.5));
+    scene.triangle({1.5, 1.5}, {5.5, 1.5}, {1.5, 5.5});
     Coverage coverage = scene.rasterize();
     int total = 0;
     for (int y = 0; y < kSize; ++y)
@@ -98,7 +56,7 @@ TEST(Coverage, TopLeftRuleTriangles) {
   // top-left edge) in: offsets i, j ≥ 1 from (5.5, 5.5) with i + j ≤ 4: 6 pixels.
   {
     TestScene scene;
-    scene.triangle(scene.vertex(5.5, 5.5), scene.vertex(1.5, 5.5), scene.vertex(5.5, 1.5));
+    scene.triangle({5.5, 5.5}, {1.5, 5.5}, {5.5, 1.5});
     Coverage coverage = scene.rasterize();
     int total = 0;
     for (int y = 0; y < kSize; ++y)
@@ -218,8 +176,7 @@ TEST(Coverage, TriangleBehindCameraDrawsNothing) {
 TEST(Coverage, HugeTriangleBeyondGuardBand) {
   for (double w : {1.0, 7.0}) {
     TestScene scene;
-    scene.triangle(scene.vertex(10.25, -1e7, 0, w), scene.vertex(10.25, 1e7, 0, w),
-                   scene.vertex(-1e7, 0, 0, w));
+    scene.triangle({10.25, -1e7}, {10.25, 1e7}, {-1e7, 0}, 0.0, w);
     Coverage coverage = scene.rasterize();
     for (int y = 0; y < kSize; ++y)
       for (int x = 0; x < kSize; ++x) EXPECT_EQ(coverage.at(x, y), x <= 9 ? 1 : 0) << x << "," << y;
@@ -228,7 +185,7 @@ TEST(Coverage, HugeTriangleBeyondGuardBand) {
 
 TEST(Coverage, DegenerateTriangleCoversNothing) {
   TestScene scene;
-  scene.triangle(scene.vertex(1.5, 1.5), scene.vertex(30.5, 30.5), scene.vertex(10.5, 10.5));
+  scene.triangle({1.5, 1.5}, {30.5, 30.5}, {10.5, 10.5});
   Coverage coverage = scene.rasterize();
   for (int h : coverage.hits) EXPECT_EQ(h, 0);
 }

@@ -1,0 +1,46 @@
+#include "pipeline/interpolate.h"
+
+#include <algorithm>
+
+namespace facet {
+
+PixelBarycentrics interpolate_pixel(const TriangleSetup& t, int x, int y) {
+  const double px = double(x) * kSubpixelScale + kSubpixelScale / 2;
+  const double py = double(y) * kSubpixelScale + kSubpixelScale / 2;
+  // Screen-space barycentrics λ_k = E_k / (2·area): linear in x and y.
+  double lambda[3], sum = 0;
+  for (int k = 0; k < 3; ++k) {
+    lambda[k] = (double(t.a[k]) * px + double(t.b[k]) * py + double(t.c[k])) / double(t.area2);
+    lambda[k] = std::max(lambda[k], 0.0);
+    sum += lambda[k];
+  }
+  // Interpolate b/w and 1/w linearly in screen space; their ratio is perspective-correct.
+  glm::dvec3 num(0.0), num_dx(0.0), num_dy(0.0);
+  double den = 0, den_dx = 0, den_dy = 0;
+  for (int k = 0; k < 3; ++k) {
+    double l = lambda[k] / sum;
+    double dl_dx = double(t.a[k]) * kSubpixelScale / double(t.area2);
+    double dl_dy = double(t.b[k]) * kSubpixelScale / double(t.area2);
+    glm::dvec3 bw = glm::dvec3(t.source_bary[k]) * double(t.inv_w[k]);
+    num += l * bw;
+    num_dx += dl_dx * bw;
+    num_dy += dl_dy * bw;
+    den += l * t.inv_w[k];
+    den_dx += dl_dx * t.inv_w[k];
+    den_dy += dl_dy * t.inv_w[k];
+  }
+  PixelBarycentrics out;
+  out.b = glm::vec3(num / den);
+  // Quotient rule: d(n/d) = (n'·d - n·d') / d².
+  out.db_dx = glm::vec3((num_dx * den - num * den_dx) / (den * den));
+  out.db_dy = glm::vec3((num_dy * den - num * den_dy) / (den * den));
+  return out;
+}
+
+UvGradient uv_gradient(const VertexBuffer& vertices, const SourceTriangle& source,
+                       const PixelBarycentrics& pb) {
+  return {interpolate_vertex(vertices.uv, source, pb.db_dx),
+          interpolate_vertex(vertices.uv, source, pb.db_dy)};
+}
+
+}  // namespace facet
