@@ -77,7 +77,7 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
   const bool shadows = options.shadows != ShadowMode::kOff && !scene.lights.empty();
   const ShadowSource* shadow_source = nullptr;
   if (shadows && options.shadows == ShadowMode::kMap) {
-    run_shadow_maps(scene, options.shadow_map_size, stats.threads, shadow_work_, shadow_maps_);
+    run_shadow_maps(scene, options, stats.threads, shadow_work_, shadow_maps_);
     shadow_source = &shadow_maps_;
   } else if (shadows) {
     // The BVH is kept while the scene's geometry stays the same (RayShadows::update).
@@ -111,8 +111,9 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
 
   const int tiles = bins_.tiles_x * bins_.tiles_y;
   t = Clock::now();
+  const AlphaTestInputs alpha{&scene, &vertices_, &sources_, options.filter, options.anisotropy};
   parallel_for(tiles, stats.threads,
-               [&](int tile) { run_raster_tile(tile, bins_, triangles_, visibility_); });
+               [&](int tile) { run_raster_tile(tile, bins_, triangles_, alpha, visibility_); });
   stats.raster_ms = elapsed_ms(t);
 
   ShadeInputs inputs{&scene,        &view,          &vertices_,       &sources_,

@@ -42,6 +42,7 @@ struct SourceTriangle {
   uint32_t v[3];
   uint32_t material;
   bool mirrored;
+  bool alpha_tested;  // its material cuts it by alpha: the masked raster path
 };
 
 // A triangle ready to rasterize: one of the pieces of a SourceTriangle after clipping, snapped
@@ -62,8 +63,9 @@ struct TriangleSetup {
   // its SourceTriangle (clipping makes new vertices inside the source triangle).
   float inv_w[3];
   glm::vec3 source_bary[3];
-  uint32_t source;   // index into the frame's SourceTriangle list
-  bool back_facing;  // seen from behind (kept only with cull none/front)
+  uint32_t source;    // index into the frame's SourceTriangle list
+  bool back_facing;   // seen from behind (kept only with cull none/front)
+  bool alpha_tested;  // take the masked raster path
 };
 
 // Per sample: the id (index into TriangleSetup[]) of the nearest triangle and its depth.

@@ -4,9 +4,25 @@
 // visited in submission order, so ties keep the earlier triangle, as in OpenGL.
 #include "pipeline/raster.h"
 
+#include "pipeline/interpolate.h"
 #include "pipeline/stages.h"
+#include "shading/lighting.h"
 
 namespace facet {
+namespace {
+
+// SPEC §4 alpha test, once per pixel at its centre (clamped onto the triangle), like shading.
+bool alpha_passes(const AlphaTestInputs& in, const TriangleSetup& t, int x, int y) {
+  const SourceTriangle& source = (*in.sources)[t.source];
+  const PixelBarycentrics pb = interpolate_pixel(t, x, y);
+  const glm::vec2 uv = interpolate_vertex(in.vertices->uv, source, pb.b);
+  const float alpha = material_alpha(in.scene->materials[source.material], in.scene->textures, uv,
+                                     uv_gradient(*in.vertices, source, pb), in.filter,
+                                     in.anisotropy);
+  return alpha >= 0.5f;
+}
+
+}  // namespace
 
 const SamplePattern& sample_pattern(int samples) {
   // D3D standard sample positions, 1/16 pixel from the centre (SPEC §4).
@@ -25,7 +41,7 @@ const SamplePattern& sample_pattern(int samples) {
 }
 
 void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleSetup>& triangles,
-                     VisibilityBuffer& visibility) {
+                     const AlphaTestInputs& alpha, VisibilityBuffer& visibility) {
   const int tile_x0 = (tile % bins.tiles_x) * kTileSize;
   const int tile_y0 = (tile / bins.tiles_x) * kTileSize;
   const int tile_x1 = std::min(tile_x0 + kTileSize, visibility.width) - 1;
@@ -45,14 +61,22 @@ void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleS
   float* depths = visibility.depth.data();
   const size_t width = size_t(visibility.width);
   for (uint32_t id : bins.triangles[tile]) {
-    rasterize_triangle(triangles[id], tile_x0, tile_y0, tile_x1, tile_y1, pattern,
-                       [&](int x, int y, int s, float z) {
-                         size_t i = (size_t(y) * width + x) * samples + s;
-                         if (z < depths[i]) {
-                           depths[i] = z;
-                           ids[i] = id;
-                         }
-                       });
+    const TriangleSetup& t = triangles[id];
+    auto depth_test = [&](int x, int y, int s, float z) {
+      size_t i = (size_t(y) * width + x) * samples + s;
+      if (z < depths[i]) {
+        depths[i] = z;
+        ids[i] = id;
+      }
+    };
+    if (t.alpha_tested) {
+      // The masked path: alpha is fetched before any depth is written.
+      rasterize_triangle(
+          t, tile_x0, tile_y0, tile_x1, tile_y1, pattern,
+          [&](int x, int y) { return alpha_passes(alpha, t, x, y); }, depth_test);
+    } else {
+      rasterize_triangle(t, tile_x0, tile_y0, tile_x1, tile_y1, pattern, depth_test);
+    }
   }
 }
 

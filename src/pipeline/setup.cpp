@@ -57,7 +57,7 @@ struct ScreenVertex {
 // Builds the TriangleSetup of one snapped, non-degenerate, already oriented (area2 > 0) piece.
 // Returns false when it covers no pixel of the image.
 bool build_setup(const ScreenVertex v[3], int64_t area2, const FrameView& view, uint32_t source,
-                 bool back_facing, TriangleSetup& out) {
+                 bool back_facing, bool alpha_tested, TriangleSetup& out) {
   int64_t min_x = std::min({v[0].x, v[1].x, v[2].x}), max_x = std::max({v[0].x, v[1].x, v[2].x});
   int64_t min_y = std::min({v[0].y, v[1].y, v[2].y}), max_y = std::max({v[0].y, v[1].y, v[2].y});
   // Every sample lies strictly inside its pixel, so the pixels whose area meets the box are
@@ -102,6 +102,7 @@ bool build_setup(const ScreenVertex v[3], int64_t area2, const FrameView& view, 
   }
   out.source = source;
   out.back_facing = back_facing;
+  out.alpha_tested = alpha_tested;
   return true;
 }
 
@@ -179,7 +180,7 @@ SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTria
       }
       survived = true;
       TriangleSetup setup;
-      if (build_setup(v, area2, view, t, !front, setup)) out.push_back(setup);
+      if (build_setup(v, area2, view, t, !front, tri.alpha_tested, setup)) out.push_back(setup);
     }
     counts.after_cull += survived;
   }

@@ -7,8 +7,12 @@
 
 namespace facet {
 
-void run_shadow_maps(const SceneData& scene, int size, int threads, ShadowWork& work,
-                     ShadowMapSet& set) {
+void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int threads,
+                     ShadowWork& work, ShadowMapSet& set) {
+  const int size = options.shadow_map_size;
+  // Alpha-tested surfaces cut their shadows too (SPEC §4), sampled as the image samples them.
+  const AlphaTestInputs alpha{&scene, &work.vertices, &work.sources, options.filter,
+                              options.anisotropy};
   glm::vec3 lo, hi;
   scene.world_bounds(lo, hi);
   set.maps.resize(scene.lights.size());
@@ -34,7 +38,7 @@ void run_shadow_maps(const SceneData& scene, int size, int threads, ShadowWork& 
       work.visibility.triangle.resize(size_t(size) * size);
       work.visibility.depth.resize(size_t(size) * size);
       parallel_for(work.bins.tiles_x * work.bins.tiles_y, threads, [&](int tile) {
-        run_raster_tile(tile, work.bins, work.triangles, work.visibility);
+        run_raster_tile(tile, work.bins, work.triangles, alpha, work.visibility);
       });
       face.depth = work.visibility.depth;
     }

@@ -40,9 +40,19 @@ SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTria
 // bin.cpp: sorts triangle ids into 64×64 tiles, keeping submission order per tile.
 void run_bin(const std::vector<TriangleSetup>& triangles, const FrameView& view, TileBins& bins);
 
-// raster.cpp: clears one tile of the visibility buffer and rasterizes its bin into it.
+// What the masked raster path needs to evaluate an alpha-tested triangle's alpha.
+struct AlphaTestInputs {
+  const SceneData* scene;
+  const VertexBuffer* vertices;
+  const std::vector<SourceTriangle>* sources;
+  TextureFilter filter;
+  int anisotropy;
+};
+
+// raster.cpp: clears one tile of the visibility buffer and rasterizes its bin into it;
+// alpha-tested triangles keep only the pixels whose alpha at the centre is ≥ 0.5.
 void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleSetup>& triangles,
-                     VisibilityBuffer& visibility);
+                     const AlphaTestInputs& alpha, VisibilityBuffer& visibility);
 
 // shade.cpp: shades one tile: the MSAA-averaged linear colour of each of its pixels.
 struct ShadeInputs {
@@ -69,8 +79,8 @@ struct ShadowWork {
   TileBins bins;
   VisibilityBuffer visibility;
 };
-void run_shadow_maps(const SceneData& scene, int size, int threads, ShadowWork& work,
-                     ShadowMapSet& maps);
+void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int threads,
+                     ShadowWork& work, ShadowMapSet& maps);
 
 // resolve.cpp: averages ssaa×ssaa blocks, applies exposure and sRGB, and writes the nearest
 // covered depth per output pixel, for output rows [row_begin, row_end) of a framebuffer that

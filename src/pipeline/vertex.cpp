@@ -42,6 +42,7 @@ void run_vertex(const SceneData& scene, const FrameView& view, VertexBuffer& ver
       for (int k = 0; k < 3; ++k) tri.v[k] = base + mesh.indices[i * 3 + k];
       tri.material = uint32_t(object.materials[mesh.triangle_material[i]]);
       tri.mirrored = mirrored;
+      tri.alpha_tested = scene.materials[tri.material].alpha_tested();
     }
   }
 }

@@ -28,6 +28,7 @@ struct TextureLevel {
 struct Texture {
   std::string path;  // "checker" for the generated one
   std::vector<TextureLevel> levels;
+  bool has_alpha = false;  // the image had an alpha channel
   int width() const { return levels[0].width; }
   int height() const { return levels[0].height; }
 };
@@ -43,6 +44,10 @@ struct Material {
   float d = 1.0f;
   int map_kd = -1, map_ks = -1, map_ke = -1, map_d = -1, map_normal = -1;
   bool alpha_test = false;
+  float bump_multiplier = 1.0f;  // MTL -bm: scales the normal map's tangent-plane components
+
+  // SPEC §4: a material with map_d, d < 1 or alpha_test is cut where its alpha < 0.5.
+  bool alpha_tested() const { return map_d >= 0 || d < 1.0f || alpha_test; }
 };
 
 // Triangle geometry in object space. Vertices are unique (position, normal, uv) corners;

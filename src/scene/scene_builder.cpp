@@ -22,6 +22,7 @@ Texture texture_from_image(const Image8& image, const std::string& path, bool sr
   static const SrgbTable table;
   Texture texture;
   texture.path = path;
+  texture.has_alpha = image.channels == 2 || image.channels == 4;
   TextureLevel base;
   base.width = image.width;
   base.height = image.height;
@@ -100,6 +101,7 @@ Material SceneBuilder::from_mtl(const ObjMaterial* mtl) {
   if (!mtl->map_ke.empty()) material.map_ke = texture(mtl->map_ke, true);
   if (!mtl->map_d.empty()) material.map_d = texture(mtl->map_d, false);
   if (!mtl->map_bump.empty()) material.map_normal = texture(mtl->map_bump, false);
+  material.bump_multiplier = mtl->bump_multiplier;
   return material;
 }
 

@@ -33,6 +33,19 @@ SurfaceSample evaluate_material(const Material& material, const std::vector<Text
   return s;
 }
 
+float material_alpha(const Material& material, const std::vector<Texture>& textures, glm::vec2 uv,
+                     const UvGradient& gradient, TextureFilter filter, int anisotropy) {
+  float alpha = 1.0f;
+  if (material.map_d >= 0) {
+    const Texture& map = textures[material.map_d];
+    glm::vec4 texel = sample_texture(map, uv, gradient, filter, anisotropy);
+    alpha = map.has_alpha ? texel.a : texel.r;
+  } else if (material.map_kd >= 0) {
+    alpha = sample_texture(textures[material.map_kd], uv, gradient, filter, anisotropy).a;
+  }
+  return alpha * material.d;
+}
+
 glm::vec3 light_irradiance(const Light& light, glm::vec3 position, glm::vec3& to_light) {
   if (light.type == LightType::kDirectional) {
     to_light = -light.direction;

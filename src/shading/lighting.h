@@ -28,6 +28,11 @@ SurfaceSample evaluate_material(const Material& material, const std::vector<Text
                                 glm::vec2 uv, const UvGradient& gradient, TextureFilter filter,
                                 int anisotropy);
 
+// The alpha SPEC §4 tests against 0.5: map_d (its alpha channel if it has one, else its first),
+// else the alpha of map_Kd, times d.
+float material_alpha(const Material& material, const std::vector<Texture>& textures, glm::vec2 uv,
+                     const UvGradient& gradient, TextureFilter filter, int anisotropy);
+
 // The irradiance scale E_i · C_i of one light at point p, and the unit vector l towards it.
 glm::vec3 light_irradiance(const Light& light, glm::vec3 position, glm::vec3& to_light);
 

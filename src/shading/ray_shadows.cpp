@@ -5,13 +5,13 @@
 // material from (object, primID) without an extra remapping table.
 #include "shading/ray_shadows.h"
 
-#include "shading/sampling.h"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "shading/lighting.h"
 
 #if FACET_HAVE_EMBREE
 #include <embree3/rtcore.h>
@@ -22,22 +22,10 @@ namespace facet {
 #if FACET_HAVE_EMBREE
 namespace {
 
-// SPEC §4: a material is alpha-tested when it has map_d, d < 1, or alpha_test.
-bool is_alpha_tested(const Material& m) { return m.map_d >= 0 || m.d < 1.0f || m.alpha_test; }
-
-// SPEC §4's alpha: map_d (a data map; r·a so that a grey map and one that keeps its matte in
-// the alpha channel both work), else the alpha of map_Kd, times d. Sampled bilinearly on level 0:
-// a shadow ray has no pixel footprint to choose a mip level from, and bilinear keeps the cut
-// edge where the main pass's magnified texture puts it.
-float material_alpha(const Material& m, const std::vector<Texture>& textures, glm::vec2 uv) {
-  float alpha = m.d;
-  if (m.map_d >= 0) {
-    glm::vec4 t = sample_bilinear(textures[m.map_d].levels[0], uv);
-    alpha *= t.r * t.a;
-  } else if (m.map_kd >= 0) {
-    alpha *= sample_bilinear(textures[m.map_kd].levels[0], uv).a;
-  }
-  return alpha;
+// Sampled bilinearly on level 0: a shadow ray has no pixel footprint to choose a mip level from,
+// and bilinear keeps the cut edge where the main pass's magnified texture puts it.
+float alpha_at(const Material& m, const std::vector<Texture>& textures, glm::vec2 uv) {
+  return material_alpha(m, textures, uv, UvGradient{}, TextureFilter::kBilinear, 1);
 }
 
 // Alpha-tested triangles are cut where alpha < 0.5 (SPEC §4).
@@ -104,21 +92,25 @@ void alpha_filter(const RTCFilterFunctionNArguments* args) {
     if (args->valid[i] != -1) continue;
     unsigned prim = RTCHitN_primID(args->hit, args->N, i);
     const Material& material = scene.materials[object.materials[mesh.triangle_material[prim]]];
-    if (!is_alpha_tested(material)) continue;
+    if (!material.alpha_tested()) continue;
     float u = RTCHitN_u(args->hit, args->N, i), v = RTCHitN_v(args->hit, args->N, i);
     const uint32_t* corner = &mesh.indices[size_t(prim) * 3];
-    glm::vec2 uv = (1.0f - u - v) * mesh.uvs[corner[0]] + u * mesh.uvs[corner[1]] +
-                   v * mesh.uvs[corner[2]];
-    if (material_alpha(material, scene.textures, uv) < kAlphaCutoff) args->valid[i] = 0;
+    glm::vec2 uv =
+        (1.0f - u - v) * mesh.uvs[corner[0]] + u * mesh.uvs[corner[1]] + v * mesh.uvs[corner[2]];
+    if (alpha_at(material, scene.textures, uv) < kAlphaCutoff) args->valid[i] = 0;
   }
 }
 
 std::string device_error_text(RTCDevice device) {
   switch (rtcGetDeviceError(device)) {
-    case RTC_ERROR_NONE: return "no error";
-    case RTC_ERROR_OUT_OF_MEMORY: return "out of memory";
-    case RTC_ERROR_UNSUPPORTED_CPU: return "unsupported CPU";
-    default: return "error " + std::to_string(int(rtcGetDeviceError(device)));
+    case RTC_ERROR_NONE:
+      return "no error";
+    case RTC_ERROR_OUT_OF_MEMORY:
+      return "out of memory";
+    case RTC_ERROR_UNSUPPORTED_CPU:
+      return "unsupported CPU";
+    default:
+      return "error " + std::to_string(int(rtcGetDeviceError(device)));
   }
 }
 
@@ -134,12 +126,11 @@ bool RayShadows::update(const SceneData& scene, int threads) {
   keys.reserve(scene.objects.size());
   for (const Object& object : scene.objects) {
     bool alpha_tested = false;
-    for (int slot : object.materials) alpha_tested |= is_alpha_tested(scene.materials[slot]);
-    keys.push_back({object.geometry.get(), object.model, alpha_tested,
-                    object.geometry->indices.size() / 3});
+    for (int slot : object.materials) alpha_tested |= scene.materials[slot].alpha_tested();
+    keys.push_back(
+        {object.geometry.get(), object.model, alpha_tested, object.geometry->indices.size() / 3});
   }
-  if (d.rtc_scene && d.built_from == &scene && d.threads == threads && d.keys == keys)
-    return false;
+  if (d.rtc_scene && d.built_from == &scene && d.threads == threads && d.keys == keys) return false;
 
   d.release();
   d.filter_data.clear();
@@ -162,9 +153,9 @@ bool RayShadows::update(const SceneData& scene, int threads) {
     if (triangles == 0 || mesh.positions.empty()) continue;
     RTCGeometry geometry = rtcNewGeometry(d.device, RTC_GEOMETRY_TYPE_TRIANGLE);
     // Embree-owned copies, so the BVH never points into a SceneData that may be freed.
-    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-        geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-        mesh.positions.size()));
+    auto* vertices = static_cast<float*>(
+        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                3 * sizeof(float), mesh.positions.size()));
     for (size_t i = 0; i < mesh.positions.size(); ++i) {
       glm::vec3 p = glm::vec3(object.model * glm::vec4(mesh.positions[i], 1.0f));
       vertices[3 * i] = p.x;
@@ -236,7 +227,9 @@ float RayShadows::visibility(size_t light_index, glm::vec3 p, glm::vec3 n) const
   return ray.tfar < 0.0f ? 0.0f : 1.0f;
 }
 
-float RayShadows::origin_offset() const { return impl_->offset; }
+float RayShadows::origin_offset() const {
+  return impl_->offset;
+}
 
 #else  // !FACET_HAVE_EMBREE
 
@@ -248,8 +241,12 @@ RayShadows::~RayShadows() = default;
 bool RayShadows::update(const SceneData&, int) {
   throw InputError("ray shadows need Embree, which this build lacks");
 }
-float RayShadows::visibility(size_t, glm::vec3, glm::vec3) const { return 1.0f; }
-float RayShadows::origin_offset() const { return 0.0f; }
+float RayShadows::visibility(size_t, glm::vec3, glm::vec3) const {
+  return 1.0f;
+}
+float RayShadows::origin_offset() const {
+  return 0.0f;
+}
 
 #endif
 
