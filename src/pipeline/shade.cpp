@@ -28,6 +28,12 @@ glm::vec3 shade_pixel(const ShadeInputs& in, uint32_t id, int x, int y) {
   surface.position = position;
   float length = glm::length(normal);
   surface.normal = length > 0.0f ? normal / length : glm::vec3(0.0f, 1.0f, 0.0f);
+  if (material.map_normal >= 0) {
+    glm::vec3 texel = glm::vec3(sample_texture(in.scene->textures[material.map_normal], uv,
+                                               gradient, in.filter, in.anisotropy));
+    surface.normal = perturb_normal(surface.normal, interpolate_vertex(v.tangent, source, pb.b),
+                                    texel, material.bump_multiplier);
+  }
   // A back face (kept by cull none or front) is lit from the side the viewer sees (SPEC §4).
   if (t.back_facing) surface.normal = -surface.normal;
   glm::vec3 to_eye = in.view->eye - position;

@@ -17,6 +17,7 @@ void run_vertex(const SceneData& scene, const FrameView& view, VertexBuffer& ver
   vertices.clip.resize(vertex_count);
   vertices.world.resize(vertex_count);
   vertices.normal.resize(vertex_count);
+  vertices.tangent.resize(vertex_count);
   vertices.uv.resize(vertex_count);
   triangles.resize(triangle_count);
 
@@ -26,7 +27,8 @@ void run_vertex(const SceneData& scene, const FrameView& view, VertexBuffer& ver
     // Normals transform by the inverse transpose so that they stay perpendicular to the surface
     // under non-uniform scale.
     glm::mat3 normal_matrix = glm::transpose(glm::inverse(glm::mat3(object.model)));
-    bool mirrored = glm::determinant(glm::mat3(object.model)) < 0.0f;
+    const glm::mat3 linear(object.model);
+    bool mirrored = glm::determinant(linear) < 0.0f;
     uint32_t base = uint32_t(v);
     for (size_t i = 0; i < mesh.positions.size(); ++i, ++v) {
       glm::vec4 world = object.model * glm::vec4(mesh.positions[i], 1.0f);
@@ -36,6 +38,12 @@ void run_vertex(const SceneData& scene, const FrameView& view, VertexBuffer& ver
       float length = glm::length(n);
       vertices.normal[v] = length > 0.0f ? n / length : n;
       vertices.uv[v] = mesh.uvs[i];
+      // A tangent is a direction in the surface, so it transforms by M itself; mirroring flips
+      // which side cross(N, T) falls on, hence the handedness.
+      glm::vec3 t = linear * glm::vec3(mesh.tangents[i]);
+      float t_length = glm::length(t);
+      vertices.tangent[v] = glm::vec4(t_length > 0.0f ? t / t_length : t,
+                                      mirrored ? -mesh.tangents[i].w : mesh.tangents[i].w);
     }
     for (size_t i = 0; i < mesh.indices.size() / 3; ++i, ++t) {
       SourceTriangle& tri = triangles[t];

@@ -54,12 +54,42 @@ class VertexWelder {
 
 }  // namespace
 
-void compute_bounds(MeshGeometry& mesh) {
+void finish_mesh(MeshGeometry& mesh) {
   if (mesh.positions.empty()) return;
   mesh.bounds_min = mesh.bounds_max = mesh.positions[0];
   for (const glm::vec3& p : mesh.positions) {
     mesh.bounds_min = glm::min(mesh.bounds_min, p);
     mesh.bounds_max = glm::max(mesh.bounds_max, p);
+  }
+  // Tangents (Lengyel): per triangle solve dP = T·du + B·dv over two edges, accumulate
+  // area-weighted per vertex, then Gram-Schmidt against the normal; the handedness records
+  // whether B agrees with cross(N, T) (it does not on mirrored UV islands).
+  std::vector<glm::vec3> t_sum(mesh.positions.size(), glm::vec3(0.0f));
+  std::vector<glm::vec3> b_sum(mesh.positions.size(), glm::vec3(0.0f));
+  for (size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
+    uint32_t a = mesh.indices[i], b = mesh.indices[i + 1], c = mesh.indices[i + 2];
+    glm::vec3 e1 = mesh.positions[b] - mesh.positions[a], e2 = mesh.positions[c] - mesh.positions[a];
+    glm::vec2 d1 = mesh.uvs[b] - mesh.uvs[a], d2 = mesh.uvs[c] - mesh.uvs[a];
+    float det = d1.x * d2.y - d2.x * d1.y;
+    if (det == 0.0f) continue;  // no UV parameterisation here
+    glm::vec3 t = (e1 * d2.y - e2 * d1.y) / det, bt = (e2 * d1.x - e1 * d2.x) / det;
+    for (uint32_t v : {a, b, c}) {
+      t_sum[v] += t;
+      b_sum[v] += bt;
+    }
+  }
+  mesh.tangents.resize(mesh.positions.size());
+  for (size_t v = 0; v < mesh.positions.size(); ++v) {
+    glm::vec3 n = mesh.normals[v];
+    glm::vec3 t = t_sum[v] - n * glm::dot(n, t_sum[v]);
+    float length = glm::length(t);
+    if (!(length > 0.0f)) {
+      mesh.tangents[v] = glm::vec4(0.0f);  // no tangent frame: normal maps are ignored here
+      continue;
+    }
+    t /= length;
+    float handedness = glm::dot(glm::cross(n, t), b_sum[v]) < 0.0f ? -1.0f : 1.0f;
+    mesh.tangents[v] = glm::vec4(t, handedness);
   }
 }
 
@@ -106,7 +136,7 @@ MeshGeometry build_mesh(const ObjModel& model, NormalsMode mode) {
     // Slot 0 is the default material; MTL material m is slot m + 1.
     mesh.triangle_material.push_back(uint32_t(material + 1));
   }
-  compute_bounds(mesh);
+  finish_mesh(mesh);
   return mesh;
 }
 

@@ -15,7 +15,8 @@ enum class NormalsMode { kFile, kFlat, kSmooth };
 // `smooth`: area-weighted vertex normals over all faces sharing a position.
 MeshGeometry build_mesh(const ObjModel& model, NormalsMode mode);
 
-// Recomputes bounds_min/bounds_max from positions.
-void compute_bounds(MeshGeometry& mesh);
+// Completes a mesh whose positions, normals, uvs and indices are set: bounds_min/bounds_max
+// and per-vertex tangents.
+void finish_mesh(MeshGeometry& mesh);
 
 }  // namespace facet

@@ -43,7 +43,7 @@ MeshGeometry grid_surface(int rows, int cols, const std::function<SurfacePoint(i
       emit(v00, v11, v01);
     }
   }
-  compute_bounds(mesh);
+  finish_mesh(mesh);
   return mesh;
 }
 
@@ -82,7 +82,7 @@ MeshGeometry make_cube(glm::vec3 size) {
     cube.triangle_material.insert(cube.triangle_material.end(), quad.triangle_material.begin(),
                                   quad.triangle_material.end());
   }
-  compute_bounds(cube);
+  finish_mesh(cube);
   return cube;
 }
 

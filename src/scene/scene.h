@@ -56,6 +56,9 @@ struct MeshGeometry {
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;
   std::vector<glm::vec2> uvs;
+  // Per-vertex tangent (direction of increasing u) and, in w, the handedness ±1 of the
+  // bitangent B = w · cross(N, T) (direction of increasing v): the frame of normal maps.
+  std::vector<glm::vec4> tangents;
   std::vector<uint32_t> indices;            // 3 per triangle, counter-clockwise = front
   std::vector<uint32_t> triangle_material;  // per triangle: slot in Object::materials
   glm::vec3 bounds_min{0.0f}, bounds_max{0.0f};

@@ -46,6 +46,19 @@ float material_alpha(const Material& material, const std::vector<Texture>& textu
   return alpha * material.d;
 }
 
+glm::vec3 perturb_normal(glm::vec3 n, glm::vec4 tangent, glm::vec3 map_rgb, float bump) {
+  glm::vec3 t = glm::vec3(tangent);
+  t -= n * glm::dot(n, t);  // interpolation leaves T slightly off the plane of N
+  float t_length = glm::length(t);
+  if (!(t_length > 0.0f)) return n;
+  t /= t_length;
+  glm::vec3 b = (tangent.w < 0.0f ? -1.0f : 1.0f) * glm::cross(n, t);
+  glm::vec3 m = map_rgb * 2.0f - 1.0f;
+  glm::vec3 perturbed = t * (m.x * bump) + b * (m.y * bump) + n * m.z;
+  float length = glm::length(perturbed);
+  return length > 0.0f ? perturbed / length : n;
+}
+
 glm::vec3 light_irradiance(const Light& light, glm::vec3 position, glm::vec3& to_light) {
   if (light.type == LightType::kDirectional) {
     to_light = -light.direction;

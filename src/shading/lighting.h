@@ -33,6 +33,11 @@ SurfaceSample evaluate_material(const Material& material, const std::vector<Text
 float material_alpha(const Material& material, const std::vector<Texture>& textures, glm::vec2 uv,
                      const UvGradient& gradient, TextureFilter filter, int anisotropy);
 
+// The shading normal from a tangent-space normal map texel (linear RGB in [0,1], decoded as
+// 2·rgb − 1) in the frame (T, B = w·cross(N, T), N); `bump` scales the tangent-plane part
+// (MTL -bm). Falls back to n where the frame is degenerate.
+glm::vec3 perturb_normal(glm::vec3 n, glm::vec4 tangent, glm::vec3 map_rgb, float bump);
+
 // The irradiance scale E_i · C_i of one light at point p, and the unit vector l towards it.
 glm::vec3 light_irradiance(const Light& light, glm::vec3 position, glm::vec3& to_light);
 
