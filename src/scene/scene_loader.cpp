@@ -174,7 +174,7 @@ void read_render(const SceneFileReader& r, const JsonNode& node, RenderOptions& 
       r.fail(*msaa, "\"msaa\" must be 1, 2, 4 or 8");
     options.msaa = value;
   }
-  options.ssaa = r.integer(node, "ssaa", options.ssaa, 1, 8);
+  options.ssaa = r.integer(node, "ssaa", options.ssaa, 1, 64);  // then bounded by the sample limit
   if (options.msaa * options.ssaa * options.ssaa > limits.max_samples_per_pixel)
     r.fail(node, "msaa × ssaa² exceeds " + std::to_string(limits.max_samples_per_pixel) +
                      " samples per pixel");
