@@ -15,6 +15,7 @@ class FrameRenderer {
  private:
   VertexBuffer vertices_;
   std::vector<SourceTriangle> sources_;
+  SetupChunks setup_chunks_;
   std::vector<TriangleSetup> triangles_;
   TileBins bins_;
   VisibilityBuffer visibility_;

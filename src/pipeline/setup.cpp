@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "parallel/parallel_for.h"
 #include "pipeline/stages.h"
 
 namespace facet {
@@ -106,10 +107,9 @@ bool build_setup(const ScreenVertex v[3], int64_t area2, const FrameView& view, 
   return true;
 }
 
-}  // namespace
-
-SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTriangle>& triangles,
-                      const FrameView& view, std::vector<TriangleSetup>& out) {
+SetupCounts setup_range(const VertexBuffer& vertices, const std::vector<SourceTriangle>& triangles,
+                        const FrameView& view, uint32_t begin, uint32_t end,
+                        std::vector<TriangleSetup>& out) {
   out.clear();
   SetupCounts counts;
   const glm::vec4 frustum[6] = {{1, 0, 0, 1}, {-1, 0, 0, 1}, {0, 1, 0, 1},
@@ -121,7 +121,7 @@ SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTria
   const glm::vec4 guard[4] = {{-1, 0, 0, gx}, {1, 0, 0, gx}, {0, -1, 0, gy}, {0, 1, 0, gy}};
   const float width = float(view.width), height = float(view.height);
 
-  for (uint32_t t = 0; t < triangles.size(); ++t) {
+  for (uint32_t t = begin; t < end; ++t) {
     const SourceTriangle& tri = triangles[t];
     ClipPoint polygon[kMaxPolygon], scratch[kMaxPolygon];
     for (int k = 0; k < 3; ++k) {
@@ -186,6 +186,36 @@ SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTria
   }
   counts.after_clip = out.size();
   return counts;
+}
+
+}  // namespace
+
+SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTriangle>& triangles,
+                      const FrameView& view, int threads, SetupChunks& chunks,
+                      std::vector<TriangleSetup>& out) {
+  constexpr uint32_t kChunk = 8192;
+  const int count = int((triangles.size() + kChunk - 1) / kChunk);
+  if (int(chunks.pieces.size()) < count) chunks.pieces.resize(count);
+  chunks.counts.assign(count, SetupCounts{});
+  parallel_for(count, threads, [&](int c) {
+    uint32_t begin = uint32_t(c) * kChunk;
+    uint32_t end = uint32_t(std::min<size_t>(triangles.size(), size_t(begin) + kChunk));
+    chunks.counts[c] = setup_range(vertices, triangles, view, begin, end, chunks.pieces[c]);
+  });
+  // Joined in chunk order, the pieces keep submission order: ids are the same for any thread
+  // count.
+  SetupCounts total;
+  std::vector<size_t> offset(count + 1, 0);
+  for (int c = 0; c < count; ++c) {
+    total.after_cull += chunks.counts[c].after_cull;
+    offset[c + 1] = offset[c] + chunks.pieces[c].size();
+  }
+  out.resize(offset[count]);
+  parallel_for(count, threads, [&](int c) {
+    std::copy(chunks.pieces[c].begin(), chunks.pieces[c].end(), out.begin() + offset[c]);
+  });
+  total.after_clip = out.size();
+  return total;
 }
 
 }  // namespace facet

@@ -30,8 +30,8 @@ void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int t
       view.depth_bias_constant = map.type == LightType::kDirectional
                                      ? kShadowBiasConstantOrthographic
                                      : kShadowBiasConstantPerspective;
-      run_vertex(scene, view, work.vertices, work.sources);
-      run_setup(work.vertices, work.sources, view, work.triangles);
+      run_vertex(scene, view, threads, work.vertices, work.sources);
+      run_setup(work.vertices, work.sources, view, threads, work.setup_chunks, work.triangles);
       run_bin(work.triangles, view, work.bins);
       work.visibility.width = work.visibility.height = size;
       work.visibility.samples = 1;

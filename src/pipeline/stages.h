@@ -28,14 +28,21 @@ struct SetupCounts {
   uint64_t after_clip = 0;  // pieces to rasterize
 };
 
-// vertex.cpp: transforms every object's vertices and lists the submitted triangles.
-void run_vertex(const SceneData& scene, const FrameView& view, VertexBuffer& vertices,
+// vertex.cpp: transforms every object's vertices and lists the submitted triangles, in
+// blocks spread over `threads` threads.
+void run_vertex(const SceneData& scene, const FrameView& view, int threads, VertexBuffer& vertices,
                 std::vector<SourceTriangle>& triangles);
 
 // setup.cpp: culls, clips against near/far and the guard band, snaps and builds edge and
-// interpolation equations.
+// interpolation equations. Chunks of triangles are set up on `threads` threads into `chunks`
+// (scratch kept between frames) and joined in submission order.
+struct SetupChunks {
+  std::vector<std::vector<TriangleSetup>> pieces;
+  std::vector<SetupCounts> counts;
+};
 SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTriangle>& triangles,
-                      const FrameView& view, std::vector<TriangleSetup>& out);
+                      const FrameView& view, int threads, SetupChunks& chunks,
+                      std::vector<TriangleSetup>& out);
 
 // bin.cpp: sorts triangle ids into 64×64 tiles, keeping submission order per tile.
 void run_bin(const std::vector<TriangleSetup>& triangles, const FrameView& view, TileBins& bins);
@@ -75,6 +82,7 @@ void run_shade_tile(int tile, const TileBins& bins, const ShadeInputs& in,
 struct ShadowWork {
   VertexBuffer vertices;
   std::vector<SourceTriangle> sources;
+  SetupChunks setup_chunks;
   std::vector<TriangleSetup> triangles;
   TileBins bins;
   VisibilityBuffer visibility;

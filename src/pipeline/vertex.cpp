@@ -3,16 +3,32 @@
 // each triangle's material resolved to a scene material and its object's mirroring recorded.
 #include <glm/matrix.hpp>
 
+#include "parallel/parallel_for.h"
 #include "pipeline/stages.h"
 
 namespace facet {
 
-void run_vertex(const SceneData& scene, const FrameView& view, VertexBuffer& vertices,
+void run_vertex(const SceneData& scene, const FrameView& view, int threads, VertexBuffer& vertices,
                 std::vector<SourceTriangle>& triangles) {
+  // Each object's vertices and triangles start where the previous object's end; the work is cut
+  // into blocks of at most kBlock vertices or triangles so that large meshes spread over threads.
+  constexpr size_t kBlock = 16384;
+  struct Block {
+    const Object* object;
+    size_t vertex_base, triangle_base;  // the object's first vertex and triangle in the frame
+    size_t begin, end;                  // vertex range (kVertices) or triangle range
+    bool vertices;
+  };
+  std::vector<Block> blocks;
   size_t vertex_count = 0, triangle_count = 0;
   for (const Object& object : scene.objects) {
-    vertex_count += object.geometry->positions.size();
-    triangle_count += object.geometry->indices.size() / 3;
+    const size_t nv = object.geometry->positions.size(), nt = object.geometry->indices.size() / 3;
+    for (size_t b = 0; b < nv; b += kBlock)
+      blocks.push_back({&object, vertex_count, triangle_count, b, std::min(nv, b + kBlock), true});
+    for (size_t b = 0; b < nt; b += kBlock)
+      blocks.push_back({&object, vertex_count, triangle_count, b, std::min(nt, b + kBlock), false});
+    vertex_count += nv;
+    triangle_count += nt;
   }
   vertices.clip.resize(vertex_count);
   vertices.world.resize(vertex_count);
@@ -21,16 +37,27 @@ void run_vertex(const SceneData& scene, const FrameView& view, VertexBuffer& ver
   vertices.uv.resize(vertex_count);
   triangles.resize(triangle_count);
 
-  size_t v = 0, t = 0;
-  for (const Object& object : scene.objects) {
+  parallel_for(int(blocks.size()), threads, [&](int index) {
+    const Block& block = blocks[index];
+    const Object& object = *block.object;
     const MeshGeometry& mesh = *object.geometry;
+    const glm::mat3 linear(object.model);
+    const bool mirrored = glm::determinant(linear) < 0.0f;
+    if (!block.vertices) {
+      for (size_t i = block.begin; i < block.end; ++i) {
+        SourceTriangle& tri = triangles[block.triangle_base + i];
+        for (int k = 0; k < 3; ++k) tri.v[k] = uint32_t(block.vertex_base + mesh.indices[i * 3 + k]);
+        tri.material = uint32_t(object.materials[mesh.triangle_material[i]]);
+        tri.mirrored = mirrored;
+        tri.alpha_tested = scene.materials[tri.material].alpha_tested();
+      }
+      return;
+    }
     // Normals transform by the inverse transpose so that they stay perpendicular to the surface
     // under non-uniform scale.
-    glm::mat3 normal_matrix = glm::transpose(glm::inverse(glm::mat3(object.model)));
-    const glm::mat3 linear(object.model);
-    bool mirrored = glm::determinant(linear) < 0.0f;
-    uint32_t base = uint32_t(v);
-    for (size_t i = 0; i < mesh.positions.size(); ++i, ++v) {
+    const glm::mat3 normal_matrix = glm::transpose(glm::inverse(linear));
+    for (size_t i = block.begin; i < block.end; ++i) {
+      const size_t v = block.vertex_base + i;
       glm::vec4 world = object.model * glm::vec4(mesh.positions[i], 1.0f);
       vertices.world[v] = glm::vec3(world);
       vertices.clip[v] = view.view_projection * world;
@@ -45,14 +72,7 @@ void run_vertex(const SceneData& scene, const FrameView& view, VertexBuffer& ver
       vertices.tangent[v] = glm::vec4(t_length > 0.0f ? t / t_length : t,
                                       mirrored ? -mesh.tangents[i].w : mesh.tangents[i].w);
     }
-    for (size_t i = 0; i < mesh.indices.size() / 3; ++i, ++t) {
-      SourceTriangle& tri = triangles[t];
-      for (int k = 0; k < 3; ++k) tri.v[k] = base + mesh.indices[i * 3 + k];
-      tri.material = uint32_t(object.materials[mesh.triangle_material[i]]);
-      tri.mirrored = mirrored;
-      tri.alpha_tested = scene.materials[tri.material].alpha_tested();
-    }
-  }
+  });
 }
 
 }  // namespace facet

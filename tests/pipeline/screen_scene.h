@@ -50,7 +50,8 @@ struct TestScene {
 
   std::vector<TriangleSetup> setup() const {
     std::vector<TriangleSetup> setups;
-    run_setup(vertices, triangles, view, setups);
+    SetupChunks chunks;
+    run_setup(vertices, triangles, view, 1, chunks, setups);
     return setups;
   }
 
