@@ -9,6 +9,9 @@
 
 namespace facet {
 
+// Pixels are walked in blocks of kRasterBlock × kRasterBlock for trivial accept and reject.
+constexpr int kRasterBlock = 8;
+
 // For each pixel of t in [x0, x1] × [y0, y1] (inclusive; clipped to t's bounding box here) with
 // at least one covered sample, asks pixel_passes(x, y) once — the masked path of alpha-tested
 // triangles, evaluated at the pixel centre like the shading — and if it passes calls
@@ -39,27 +42,63 @@ inline void rasterize_triangle(const TriangleSetup& t, int x0, int y0, int x1, i
   }
   const int64_t step_x[3] = {t.a[0] * kSubpixelScale, t.a[1] * kSubpixelScale, t.a[2] * kSubpixelScale};
   const int64_t step_y[3] = {t.b[0] * kSubpixelScale, t.b[1] * kSubpixelScale, t.b[2] * kSubpixelScale};
-  for (int y = y0; y <= y1; ++y) {
-    int64_t e0 = row[0], e1 = row[1], e2 = row[2];
-    const float z_row = t.z_ref + t.dz_dy * float(cy - t.y_ref + int64_t(y - y0) * kSubpixelScale);
-    for (int x = x0; x <= x1; ++x) {
-      unsigned mask = 0;
-      for (int s = 0; s < samples; ++s) {
-        // All three non-negative exactly when no sign bit is set in their OR.
-        int64_t any_negative = (e0 + sample_offset[s][0]) | (e1 + sample_offset[s][1]) |
-                               (e2 + sample_offset[s][2]);
-        mask |= unsigned(any_negative >= 0) << s;
-      }
-      if (mask && pixel_passes(x, y)) {
-        const float z = z_row + t.dz_dx * float(cx - t.x_ref + int64_t(x - x0) * kSubpixelScale);
-        for (int s = 0; s < samples; ++s)
-          if (mask & (1u << s)) visit(x, y, s, z + depth_offset[s]);
-      }
-      e0 += step_x[0];
-      e1 += step_x[1];
-      e2 += step_x[2];
+  // How far an edge value can rise or fall from a block's first pixel centre to any sample of the
+  // block: the block's extent along the edge's gradient plus the sample offsets.
+  int64_t block_rise[3], block_fall[3];
+  for (int k = 0; k < 3; ++k) {
+    int64_t rise = 0, fall = 0;
+    for (int s = 0; s < samples; ++s) {
+      rise = std::max(rise, sample_offset[s][k]);
+      fall = std::min(fall, sample_offset[s][k]);
     }
-    for (int k = 0; k < 3; ++k) row[k] += step_y[k];
+    const int64_t span_x = step_x[k] * (kRasterBlock - 1), span_y = step_y[k] * (kRasterBlock - 1);
+    block_rise[k] = rise + std::max<int64_t>(0, span_x) + std::max<int64_t>(0, span_y);
+    block_fall[k] = fall + std::min<int64_t>(0, span_x) + std::min<int64_t>(0, span_y);
+  }
+  const unsigned all_samples = (1u << samples) - 1;
+
+  // Walk 8×8-pixel blocks: a block wholly outside one edge is skipped, a block wholly inside all
+  // three is covered without a test per sample, and only blocks on an edge test each sample.
+  for (int by = y0; by <= y1; by = (by & ~(kRasterBlock - 1)) + kRasterBlock) {
+    const int by1 = std::min(y1, (by & ~(kRasterBlock - 1)) + kRasterBlock - 1);
+    for (int bx = x0; bx <= x1; bx = (bx & ~(kRasterBlock - 1)) + kRasterBlock) {
+      const int bx1 = std::min(x1, (bx & ~(kRasterBlock - 1)) + kRasterBlock - 1);
+      int64_t e_block[3];
+      bool outside = false, inside = true;
+      for (int k = 0; k < 3; ++k) {
+        e_block[k] = row[k] + step_x[k] * (bx - x0) + step_y[k] * (by - y0);
+        outside = outside || e_block[k] + block_rise[k] < 0;
+        inside = inside && e_block[k] + block_fall[k] >= 0;
+      }
+      if (outside) continue;
+      for (int y = by; y <= by1; ++y) {
+        int64_t e0 = e_block[0] + step_y[0] * (y - by), e1 = e_block[1] + step_y[1] * (y - by),
+                e2 = e_block[2] + step_y[2] * (y - by);
+        const float z_row =
+            t.z_ref + t.dz_dy * float(cy - t.y_ref + int64_t(y - y0) * kSubpixelScale);
+        for (int x = bx; x <= bx1; ++x) {
+          unsigned mask = all_samples;
+          if (!inside) {
+            mask = 0;
+            for (int s = 0; s < samples; ++s) {
+              // All three non-negative exactly when no sign bit is set in their OR.
+              int64_t any_negative = (e0 + sample_offset[s][0]) | (e1 + sample_offset[s][1]) |
+                                     (e2 + sample_offset[s][2]);
+              mask |= unsigned(any_negative >= 0) << s;
+            }
+          }
+          if (mask && pixel_passes(x, y)) {
+            const float z =
+                z_row + t.dz_dx * float(cx - t.x_ref + int64_t(x - x0) * kSubpixelScale);
+            for (int s = 0; s < samples; ++s)
+              if (mask & (1u << s)) visit(x, y, s, z + depth_offset[s]);
+          }
+          e0 += step_x[0];
+          e1 += step_x[1];
+          e2 += step_x[2];
+        }
+      }
+    }
   }
 }
 
