@@ -26,6 +26,7 @@ void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int t
       view.view_projection = face.view_projection;
       view.eye = map.light_position;
       view.cull = CullMode::kNone;
+      view.depth_only = true;
       view.depth_bias_slope = kShadowBiasSlope;
       view.depth_bias_constant = map.type == LightType::kDirectional
                                      ? kShadowBiasConstantOrthographic

@@ -21,6 +21,9 @@ struct FrameView {
   // constant + slope · max(|∂z/∂x|, |∂z/∂y|) per pixel, as glPolygonOffset does.
   float depth_bias_constant = 0.0f;
   float depth_bias_slope = 0.0f;
+  // Depth-only passes (shadow maps) need clip positions and uvs (for the alpha test), not
+  // world positions, normals or tangents.
+  bool depth_only = false;
 };
 
 struct SetupCounts {

@@ -31,10 +31,12 @@ void run_vertex(const SceneData& scene, const FrameView& view, int threads, Vert
     triangle_count += nt;
   }
   vertices.clip.resize(vertex_count);
-  vertices.world.resize(vertex_count);
-  vertices.normal.resize(vertex_count);
-  vertices.tangent.resize(vertex_count);
   vertices.uv.resize(vertex_count);
+  if (!view.depth_only) {
+    vertices.world.resize(vertex_count);
+    vertices.normal.resize(vertex_count);
+    vertices.tangent.resize(vertex_count);
+  }
   triangles.resize(triangle_count);
 
   parallel_for(int(blocks.size()), threads, [&](int index) {
@@ -59,12 +61,13 @@ void run_vertex(const SceneData& scene, const FrameView& view, int threads, Vert
     for (size_t i = block.begin; i < block.end; ++i) {
       const size_t v = block.vertex_base + i;
       glm::vec4 world = object.model * glm::vec4(mesh.positions[i], 1.0f);
-      vertices.world[v] = glm::vec3(world);
       vertices.clip[v] = view.view_projection * world;
+      vertices.uv[v] = mesh.uvs[i];
+      if (view.depth_only) continue;
+      vertices.world[v] = glm::vec3(world);
       glm::vec3 n = normal_matrix * mesh.normals[i];
       float length = glm::length(n);
       vertices.normal[v] = length > 0.0f ? n / length : n;
-      vertices.uv[v] = mesh.uvs[i];
       // A tangent is a direction in the surface, so it transforms by M itself; mirroring flips
       // which side cross(N, T) falls on, hence the handedness.
       glm::vec3 t = linear * glm::vec3(mesh.tangents[i]);
