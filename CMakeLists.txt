@@ -32,6 +32,12 @@ facet_layer(facet_io io facet_core PkgConfig::SPNG)
 target_include_directories(facet_io PRIVATE /usr/include/stb)
 facet_layer(facet_scene scene facet_io nlohmann_json::nlohmann_json)
 facet_layer(facet_shading shading facet_scene)
+# Exact `ray` shadows (SPEC §5) trace against an Embree BVH; without Embree they are refused.
+find_package(embree 3 CONFIG QUIET)
+if(embree_FOUND)
+  target_link_libraries(facet_shading PRIVATE embree)
+endif()
+target_compile_definitions(facet_shading PUBLIC FACET_HAVE_EMBREE=$<BOOL:${embree_FOUND}>)
 facet_layer(facet_pipeline pipeline facet_shading)
 
 # The public API (include/facet/) over the layers.
@@ -49,6 +55,19 @@ target_compile_definitions(facet_cli PRIVATE FACET_VERSION="${PROJECT_VERSION}")
 
 add_executable(example_minimal examples/minimal.cpp)
 target_link_libraries(example_minimal PRIVATE facet)
+
+# The llvmpipe reference renderer (issue 3), on by default where EGL and OpenGL are found.
+find_package(OpenGL QUIET COMPONENTS OpenGL EGL)
+if(OpenGL_OpenGL_FOUND AND OpenGL_EGL_FOUND)
+  set(facet_reference_default ON)
+else()
+  set(facet_reference_default OFF)
+endif()
+option(FACET_REFERENCE "build tools/reference (OpenGL on Mesa llvmpipe, via EGL)"
+       ${facet_reference_default})
+if(FACET_REFERENCE)
+  add_subdirectory(tools/reference)
+endif()
 
 include(CTest)
 if(BUILD_TESTING)

@@ -3,7 +3,10 @@
 # Needs root (or sudo) the first time; does nothing when everything is there.
 set -euo pipefail
 packages=(cmake ninja-build g++ pkg-config libglm-dev nlohmann-json3-dev libcli11-dev libfmt-dev
-          libspng-dev libstb-dev zlib1g-dev libgtest-dev)
+          libspng-dev libstb-dev zlib1g-dev libgtest-dev libembree-dev
+          # tools/reference: EGL/GL headers and glvnd loaders, Mesa's EGL and llvmpipe (which
+          # --no-install-recommends would otherwise leave out)
+          libegl-dev libopengl-dev libgl-dev libegl1 libegl-mesa0 libgl1-mesa-dri)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

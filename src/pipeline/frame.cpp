@@ -87,12 +87,13 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
   stats.shadow_ms = elapsed_ms(t);
 
   t = Clock::now();
-  run_vertex(scene, view, vertices_, sources_);
+  run_vertex(scene, view, stats.threads, vertices_, sources_);
   stats.vertex_ms = elapsed_ms(t);
   stats.triangles_in = sources_.size();
 
   t = Clock::now();
-  SetupCounts counts = run_setup(vertices_, sources_, view, triangles_);
+  SetupCounts counts =
+      run_setup(vertices_, sources_, view, stats.threads, setup_chunks_, triangles_);
   stats.setup_ms = elapsed_ms(t);
   stats.triangles_after_cull = counts.after_cull;
   stats.triangles_after_clip = counts.after_clip;
