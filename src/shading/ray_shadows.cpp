@@ -38,8 +38,8 @@ constexpr float kAlphaCutoff = 0.5f;
 // keep (1 mm on a 10 m scene). Scaling by the largest coordinate too keeps the margin above the
 // ulp of a small scene placed far from the origin.
 constexpr float kOffsetScale = 1e-4f;
-// Point and spot rays stop this fraction short of the light, so that geometry at the light itself
-// (a bulb modelled around it) does not count as an occluder of the light's own position.
+// Point and spot rays stop this fraction short of the light, so that a surface through the light's
+// own position (a light placed on a wall) does not count as lying between p and the light.
 constexpr float kFarShrink = 1e-4f;
 
 }  // namespace
@@ -142,7 +142,8 @@ bool RayShadows::update(const SceneData& scene, int threads) {
   if (!d.device) throw std::runtime_error("Embree: cannot create a device (" + config + ")");
   d.rtc_scene = rtcNewScene(d.device);
   // Robust traversal is watertight at shared edges, so no light leaks between the triangles of
-  // a closed occluder.
+  // a closed occluder. High quality (spatial splits): the BVH is kept across frames and each
+  // frame traces up to a ray per pixel per light through it.
   rtcSetSceneFlags(d.rtc_scene, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(d.rtc_scene, RTC_BUILD_QUALITY_HIGH);
 

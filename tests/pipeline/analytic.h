@@ -60,7 +60,9 @@ inline glm::dvec3 hit_plane_y(const Ray& ray, double height) {
   return ray.origin + ((height - ray.origin.y) / ray.direction.y) * ray.direction;
 }
 
-inline int red(const Framebuffer& f, int x, int y) { return f.rgba8[(size_t(y) * f.width + x) * 4]; }
+inline int red(const Framebuffer& f, int x, int y) {
+  return f.rgba8[(size_t(y) * f.width + x) * 4];
+}
 
 // The occluder scenes: a floor (albedo 0.5, y = 0) under one light, seen from straight above on a
 // kOccluderImage² image, with a horizontal square occluder of half-size `half` at height `height`
@@ -79,10 +81,11 @@ inline Framebuffer render_occluder(const std::string& name, const std::string& l
   return render_json(name, std::string(R"({
     "camera": {"position": [0, 12, 0], "look_at": [0, 0, 0], "up": [0, 0, -1], "fov_y": 40},
     "image": {"width": 160, "height": 160},
-    "render": {"shadows": ")") + shadows + R"(", "shadow_map_size": 1024, "cull": "none"},
+    "render": {"shadows": ")") +
+                               shadows + R"(", "shadow_map_size": 1024, "cull": "none"},
     "lights": [)" + light + R"(],
     "objects": [{"primitive": "plane", "size": [40, 40], "material": {"kd": [0.5, 0.5, 0.5]}}, )" +
-                                  occluder + "]}");
+                               occluder + "]}");
 }
 
 // For each floor pixel of an occluder scene: `shadowed(p)` says whether the occluder hides the
@@ -96,8 +99,8 @@ inline void expect_shadow(const Framebuffer& frame, const std::function<bool(glm
   int lit_pixels = 0, dark_pixels = 0, wrong = 0;
   for (int y = 0; y < kOccluderImage; ++y) {
     for (int x = 0; x < kOccluderImage; ++x) {
-      Ray ray = pixel_ray({0, 12, 0}, {0, 0, 0}, {0, 0, -1}, 40, kOccluderImage, kOccluderImage,
-                          x, y);
+      Ray ray =
+          pixel_ray({0, 12, 0}, {0, 0, 0}, {0, 0, -1}, 40, kOccluderImage, kOccluderImage, x, y);
       glm::dvec3 p = hit_plane_y(ray, 0.0);
       if (!judged(p) || margin(p) < min_margin) continue;
       bool dark = shadowed(p);
@@ -118,7 +121,7 @@ inline void expect_shadow(const Framebuffer& frame, const std::function<bool(glm
 inline double box_margin(glm::dvec3 p, double x0, double x1, double z0, double z1) {
   double dx = std::min(std::abs(p.x - x0), std::abs(p.x - x1));
   double dz = std::min(std::abs(p.z - z0), std::abs(p.z - z1));
-  bool inside_x = p.x > x0 && p.x < x1, inside_z = p.z > z0 && p.z < z1;
+  bool inside_x = p.x > x0 && p.x<x1, inside_z = p.z> z0 && p.z < z1;
   if (inside_x && inside_z) return std::min(dx, dz);
   if (inside_x) return dz;
   if (inside_z) return dx;
@@ -129,16 +132,15 @@ inline double box_margin(glm::dvec3 p, double x0, double x1, double z0, double z
 // pixel at least `min_margin` from the analytic shadow edge.
 
 // Directional light travelling along (1, -1, 0): a point at height h shadows the floor h further
-// in +x. `occluder_material` lets a test cut the occluder (the shadow is then only its opaque
-// part, which `opaque_x1` bounds: the occluder spans x ∈ [-1.1, 0.1]).
-inline void check_directional_occluder(const std::string& name, const std::string& shadows,
-                                       double min_margin,
-                                       const std::string& occluder_material = R"({"kd": [0, 0, 0]})",
-                                       double opaque_x1 = 0.1) {
-  Framebuffer frame = render_occluder(
-      name, R"({"type": "directional", "direction": [1, -1, 0], "irradiance": 2})", -0.5, 0.0, 0.6,
-      1.0, shadows, occluder_material);
-  double x0 = -1.1 + 1.0, x1 = opaque_x1 + 1.0, z0 = -0.6, z1 = 0.6;
+// in +x. The occluder spans x ∈ [-1.1, 0.1] at `height`; `occluder_material` lets a test cut it,
+// and the shadow is then only its opaque part, x < `opaque_x1`.
+inline void check_directional_occluder(
+    const std::string& name, const std::string& shadows, double min_margin, double height = 1.0,
+    const std::string& occluder_material = R"({"kd": [0, 0, 0]})", double opaque_x1 = 0.1) {
+  Framebuffer frame =
+      render_occluder(name, R"({"type": "directional", "direction": [1, -1, 0], "irradiance": 2})",
+                      -0.5, 0.0, 0.6, height, shadows, occluder_material);
+  double x0 = -1.1 + height, x1 = opaque_x1 + height, z0 = -0.6, z1 = 0.6;
   expect_shadow(
       frame, [&](glm::dvec3 p) { return p.x > x0 && p.x < x1 && p.z > z0 && p.z < z1; },
       [&](glm::dvec3 p) { return box_margin(p, x0, x1, z0, z1); },
@@ -173,9 +175,9 @@ inline void check_spot_occluder(const std::string& name, const std::string& shad
 // spans x ∈ [1, 3], |z| < 1 (for a cube map: across x = 2, where its -Y face meets its +X face).
 inline void check_point_occluder(const std::string& name, const std::string& shadows,
                                  double min_margin) {
-  Framebuffer frame = render_occluder(
-      name, R"({"type": "point", "position": [0, 2, 0], "power": 3000})", 1.0, 0.0, 0.5, 1.0,
-      shadows);
+  Framebuffer frame =
+      render_occluder(name, R"({"type": "point", "position": [0, 2, 0], "power": 3000})", 1.0, 0.0,
+                      0.5, 1.0, shadows);
   auto shadowed = [](glm::dvec3 p) {
     // Project p towards the light onto the occluder's height (y = 1): halfway.
     double ox = p.x / 2.0, oz = p.z / 2.0;

@@ -57,16 +57,17 @@ std::string write_half_transparent(const std::string& name, int channels) {
 }
 
 // The occluder spans x ∈ [-1.1, 0.1] and its u runs along +x, so only x ∈ [-1.1, -0.5] is opaque
-// (bilinear alpha crosses 0.5 exactly at u = 0 and u = 0.5 on this texture): the shadow is that
-// strip slid 1 along +x, and the floor the transparent half would have shadowed stays lit.
+// (bilinear alpha crosses 0.5 exactly at u = 0 and u = 0.5 on this texture). At height 2 the
+// shadow is that strip slid 2 along +x, x ∈ [0.9, 1.5], and the floor the transparent half would
+// have shadowed, x ∈ [1.5, 2.1], stays lit; both are clear of the occluder in the camera's view.
 TEST(RayShadows, AlphaTestedOccluderCastsOnlyFromItsOpaqueHalf) {
   FACET_REQUIRE_RAY_SHADOWS();
   std::string map_d = write_half_transparent("ray_alpha_map_d", 1);
-  check_directional_occluder("ray_alpha_map_d", "ray", kRayMargin,
+  check_directional_occluder("ray_alpha_map_d", "ray", kRayMargin, 2.0,
                              R"({"kd": [0, 0, 0], "map_d": ")" + map_d + R"("})", -0.5);
   std::string map_kd = write_half_transparent("ray_alpha_map_kd", 4);
   check_directional_occluder(
-      "ray_alpha_map_kd", "ray", kRayMargin,
+      "ray_alpha_map_kd", "ray", kRayMargin, 2.0,
       R"({"kd": [0, 0, 0], "map_kd": ")" + map_kd + R"(", "alpha_test": true})", -0.5);
 }
 
@@ -160,6 +161,19 @@ TEST(RayShadows, BvhIsCachedUntilTheGeometryChanges) {
   EXPECT_TRUE(rays.update(scene, 1));
   EXPECT_EQ(rays.visibility(0, {0, 0, 0}, up), 1.0f);
   EXPECT_EQ(rays.visibility(0, {3, 0, 0}, up), 0.0f);
+}
+
+// A build without Embree refuses `ray` with a clear input error (exit 2 in the CLI) instead of
+// rendering without shadows.
+TEST(RayShadows, RefusedWithoutEmbree) {
+  if (kRayShadowsAvailable) GTEST_SKIP() << "built with Embree";
+  try {
+    render_json("ray_refused", R"({"render": {"shadows": "ray"},
+      "lights": [{"type": "directional", "direction": [0, -1, 0], "irradiance": 1}]})");
+    ADD_FAILURE() << "rendered ray shadows without Embree";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("need Embree"), std::string::npos) << error.what();
+  }
 }
 
 }  // namespace
