@@ -631,7 +631,10 @@ TEST(Png, ReferenceAssetsDecode) {
 class PngCorruption : public ::testing::Test {
  protected:
   void SetUp() override {
-    const std::string dir = test::scratch_dir("PngCorruption");
+    // One folder per test: CTest runs these in parallel processes.
+    const std::string dir = test::scratch_dir(
+        std::string("PngCorruption_") +
+        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     write_png(dir + "/good.png", test_pattern(8, 8, 3));
     png_ = read_all(dir + "/good.png");
     ASSERT_NO_THROW(decode(png_));
