@@ -89,7 +89,7 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
   t = Clock::now();
   run_vertex(scene, view, stats.threads, vertices_, sources_);
   stats.vertex_ms = elapsed_ms(t);
-  stats.triangles_in = sources_.size();
+  stats.triangles_in = scene.triangle_count();
 
   t = Clock::now();
   SetupCounts counts =

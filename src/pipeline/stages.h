@@ -27,12 +27,12 @@ struct FrameView {
 };
 
 struct SetupCounts {
-  uint64_t after_cull = 0;  // source triangles that survived frustum and face culling
+  uint64_t after_cull = 0;  // source triangles that survived object, frustum and face culling
   uint64_t after_clip = 0;  // pieces to rasterize
 };
 
-// vertex.cpp: transforms every object's vertices and lists the submitted triangles, in
-// blocks spread over `threads` threads.
+// vertex.cpp: transforms the vertices of every object not wholly outside the view and lists
+// their triangles, in blocks spread over `threads` threads.
 void run_vertex(const SceneData& scene, const FrameView& view, int threads, VertexBuffer& vertices,
                 std::vector<SourceTriangle>& triangles);
 

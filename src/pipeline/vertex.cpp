@@ -7,6 +7,32 @@
 #include "pipeline/stages.h"
 
 namespace facet {
+namespace {
+
+// Whole-object frustum culling: true when all eight corners of the object's bounding box lie
+// outside one clip plane, so none of its triangles can reach the image (or the shadow face).
+bool outside_view(const Object& object, const glm::mat4& view_projection) {
+  const MeshGeometry& mesh = *object.geometry;
+  if (mesh.positions.empty()) return true;
+  const glm::mat4 m = view_projection * object.model;
+  glm::vec4 corner[8];
+  for (int c = 0; c < 8; ++c) {
+    glm::vec3 p{c & 1 ? mesh.bounds_max.x : mesh.bounds_min.x,
+                c & 2 ? mesh.bounds_max.y : mesh.bounds_min.y,
+                c & 4 ? mesh.bounds_max.z : mesh.bounds_min.z};
+    corner[c] = m * glm::vec4(p, 1.0f);
+  }
+  for (int axis = 0; axis < 3; ++axis) {
+    for (float sign : {-1.0f, 1.0f}) {
+      bool all_outside = true;
+      for (const glm::vec4& c : corner) all_outside = all_outside && sign * c[axis] > c.w;
+      if (all_outside) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
 
 void run_vertex(const SceneData& scene, const FrameView& view, int threads, VertexBuffer& vertices,
                 std::vector<SourceTriangle>& triangles) {
@@ -22,6 +48,7 @@ void run_vertex(const SceneData& scene, const FrameView& view, int threads, Vert
   std::vector<Block> blocks;
   size_t vertex_count = 0, triangle_count = 0;
   for (const Object& object : scene.objects) {
+    if (outside_view(object, view.view_projection)) continue;
     const size_t nv = object.geometry->positions.size(), nt = object.geometry->indices.size() / 3;
     for (size_t b = 0; b < nv; b += kBlock)
       blocks.push_back({&object, vertex_count, triangle_count, b, std::min(nv, b + kBlock), true});
