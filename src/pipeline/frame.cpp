@@ -93,7 +93,7 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
 
   t = Clock::now();
   SetupCounts counts =
-      run_setup(vertices_, sources_, view, stats.threads, setup_chunks_, triangles_);
+      run_setup(vertices_, sources_, view, stats.threads, setup_chunks_, triangles_, attributes_);
   stats.setup_ms = elapsed_ms(t);
   stats.triangles_after_cull = counts.after_cull;
   stats.triangles_after_clip = counts.after_clip;
@@ -112,13 +112,15 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
 
   const int tiles = bins_.tiles_x * bins_.tiles_y;
   t = Clock::now();
-  const AlphaTestInputs alpha{&scene, &vertices_, &sources_, options.filter, options.anisotropy};
+  const AlphaTestInputs alpha{&scene, &vertices_, &sources_, &attributes_, options.filter,
+                               options.anisotropy};
   parallel_for(tiles, stats.threads,
                [&](int tile) { run_raster_tile(tile, bins_, triangles_, alpha, visibility_); });
   stats.raster_ms = elapsed_ms(t);
 
   ShadeInputs inputs{&scene,        &view,          &vertices_,       &sources_,
-                     &triangles_,   &visibility_,   options.filter,   options.anisotropy,
+                     &triangles_,   &attributes_,   &visibility_,     options.filter,
+                     options.anisotropy,
                      to_vec3(options.background), shadow_source};
   t = Clock::now();
   parallel_for(tiles, stats.threads,

@@ -17,6 +17,7 @@ class FrameRenderer {
   std::vector<SourceTriangle> sources_;
   SetupChunks setup_chunks_;
   std::vector<TriangleSetup> triangles_;
+  std::vector<TriangleAttributes> attributes_;
   TileBins bins_;
   VisibilityBuffer visibility_;
   std::vector<glm::vec3> linear_;

@@ -47,26 +47,46 @@ struct SourceTriangle {
 };
 
 // A triangle ready to rasterize: one of the pieces of a SourceTriangle after clipping, snapped
-// to the subpixel grid and oriented so that its inside is positive.
+// to the subpixel grid and oriented so that its inside is positive. Only what the raster stage
+// reads per triangle is here (80 bytes, so that a tile's bin streams through the cache); what
+// shading needs is in the TriangleAttributes of the same index.
 struct TriangleSetup {
   // Edge function of the edge opposite vertex k: E_k(x, y) = a[k]·x + b[k]·y + c[k] in subpixel
-  // units, E_k = 2·area at vertex k. A sample is covered when E_k + bias[k] ≥ 0 for all k,
-  // where bias is 0 on a top or left edge and -1 otherwise (D3D10 top-left rule, SPEC §4).
-  int64_t a[3], b[3], c[3];
-  int64_t bias[3];
-  int64_t area2;                   // twice the area, subpixel² units, > 0
-  int min_x, min_y, max_x, max_y;  // pixel bounding box, inclusive, inside the image
-  // Window depth is linear in screen space: z = z_ref + dz_dx·(x - x_ref) + dz_dy·(y - y_ref),
-  // in subpixel units around the bounding box's top-left pixel centre.
+  // units, E_k = 2·area at vertex k, with the D3D10 top-left rule folded into c: c is one less
+  // than the exact constant on an edge that is neither top nor left, so that "E_k ≥ 0" is the
+  // whole coverage test (SPEC §4). |a|, |b| < 2^30 (kGuardBandPixels), so they fit 32 bits.
+  int64_t c[3];
+  int32_t a[3], b[3];
+  int32_t min_x, min_y, max_x, max_y;  // pixel bounding box, inclusive, inside the image
+  // Window depth is linear in screen space: z = z_ref + dz_dx·(x - x_ref) + dz_dy·(y - y_ref) in
+  // subpixel units, around the centre (x_ref, y_ref) of pixel (min_x, min_y).
   float z_ref, dz_dx, dz_dy;
-  int64_t x_ref, y_ref;
-  // Perspective-correct interpolation: per vertex 1/w and the barycentrics of the vertex in
-  // its SourceTriangle (clipping makes new vertices inside the source triangle).
+  uint32_t flags;  // kAlphaTested, and kNotTopLeft << k for each edge whose c was lowered
+};
+static_assert(sizeof(TriangleSetup) == 80, "keep the raster's per-triangle data small");
+constexpr uint32_t kAlphaTested = 1u << 0;  // take the masked raster path
+constexpr uint32_t kNotTopLeft = 1u << 1;   // bits 1..3: edge k is neither top nor left
+
+inline int64_t depth_reference_x(const TriangleSetup& t) {
+  return int64_t(t.min_x) * kSubpixelScale + kSubpixelScale / 2;
+}
+inline int64_t depth_reference_y(const TriangleSetup& t) {
+  return int64_t(t.min_y) * kSubpixelScale + kSubpixelScale / 2;
+}
+// The exact edge constant, without the top-left adjustment, for interpolation.
+inline int64_t edge_constant(const TriangleSetup& t, int k) {
+  return t.c[k] + ((t.flags & (kNotTopLeft << k)) ? 1 : 0);
+}
+
+// What shading needs of a TriangleSetup beyond its edges: perspective-correct interpolation
+// uses per vertex 1/w and the vertex's barycentrics in its SourceTriangle (clipping makes new
+// vertices inside the source triangle).
+struct TriangleAttributes {
+  int64_t area2;  // twice the area, subpixel² units, > 0
   float inv_w[3];
   glm::vec3 source_bary[3];
-  uint32_t source;    // index into the frame's SourceTriangle list
-  bool back_facing;   // seen from behind (kept only with cull none/front)
-  bool alpha_tested;  // take the masked raster path
+  uint32_t source;   // index into the frame's SourceTriangle list
+  bool back_facing;  // seen from behind (kept only with cull none/front)
 };
 
 // Per sample: the id (index into TriangleSetup[]) of the nearest triangle and its depth.

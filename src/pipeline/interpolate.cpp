@@ -4,13 +4,16 @@
 
 namespace facet {
 
-PixelBarycentrics interpolate_pixel(const TriangleSetup& t, int x, int y) {
+PixelBarycentrics interpolate_pixel(const TriangleSetup& t, const TriangleAttributes& attributes,
+                                    int x, int y) {
+  const double area2 = double(attributes.area2);
+  const float* inv_w = attributes.inv_w;
   const double px = double(x) * kSubpixelScale + kSubpixelScale / 2;
   const double py = double(y) * kSubpixelScale + kSubpixelScale / 2;
   // Screen-space barycentrics λ_k = E_k / (2·area): linear in x and y.
   double lambda[3], sum = 0;
   for (int k = 0; k < 3; ++k) {
-    lambda[k] = (double(t.a[k]) * px + double(t.b[k]) * py + double(t.c[k])) / double(t.area2);
+    lambda[k] = (double(t.a[k]) * px + double(t.b[k]) * py + double(edge_constant(t, k))) / area2;
     lambda[k] = std::max(lambda[k], 0.0);
     sum += lambda[k];
   }
@@ -19,15 +22,15 @@ PixelBarycentrics interpolate_pixel(const TriangleSetup& t, int x, int y) {
   double den = 0, den_dx = 0, den_dy = 0;
   for (int k = 0; k < 3; ++k) {
     double l = lambda[k] / sum;
-    double dl_dx = double(t.a[k]) * kSubpixelScale / double(t.area2);
-    double dl_dy = double(t.b[k]) * kSubpixelScale / double(t.area2);
-    glm::dvec3 bw = glm::dvec3(t.source_bary[k]) * double(t.inv_w[k]);
+    double dl_dx = double(t.a[k]) * kSubpixelScale / area2;
+    double dl_dy = double(t.b[k]) * kSubpixelScale / area2;
+    glm::dvec3 bw = glm::dvec3(attributes.source_bary[k]) * double(inv_w[k]);
     num += l * bw;
     num_dx += dl_dx * bw;
     num_dy += dl_dy * bw;
-    den += l * t.inv_w[k];
-    den_dx += dl_dx * t.inv_w[k];
-    den_dy += dl_dy * t.inv_w[k];
+    den += l * inv_w[k];
+    den_dx += dl_dx * inv_w[k];
+    den_dy += dl_dy * inv_w[k];
   }
   PixelBarycentrics out;
   out.b = glm::vec3(num / den);

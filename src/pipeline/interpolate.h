@@ -15,7 +15,8 @@ namespace facet {
 struct PixelBarycentrics {
   glm::vec3 b, db_dx, db_dy;
 };
-PixelBarycentrics interpolate_pixel(const TriangleSetup& t, int x, int y);
+PixelBarycentrics interpolate_pixel(const TriangleSetup& t, const TriangleAttributes& attributes,
+                                    int x, int y);
 
 template <typename T>
 T interpolate_vertex(const std::vector<T>& attribute, const SourceTriangle& source, glm::vec3 b) {

@@ -12,9 +12,10 @@ namespace facet {
 namespace {
 
 // SPEC §4 alpha test, once per pixel at its centre (clamped onto the triangle), like shading.
-bool alpha_passes(const AlphaTestInputs& in, const TriangleSetup& t, int x, int y) {
-  const SourceTriangle& source = (*in.sources)[t.source];
-  const PixelBarycentrics pb = interpolate_pixel(t, x, y);
+bool alpha_passes(const AlphaTestInputs& in, uint32_t id, const TriangleSetup& t, int x, int y) {
+  const TriangleAttributes& attributes = (*in.attributes)[id];
+  const SourceTriangle& source = (*in.sources)[attributes.source];
+  const PixelBarycentrics pb = interpolate_pixel(t, attributes, x, y);
   const glm::vec2 uv = interpolate_vertex(in.vertices->uv, source, pb.b);
   const float alpha = material_alpha(in.scene->materials[source.material], in.scene->textures, uv,
                                      uv_gradient(*in.vertices, source, pb), in.filter,
@@ -69,11 +70,11 @@ void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleS
         ids[i] = id;
       }
     };
-    if (t.alpha_tested) {
+    if (t.flags & kAlphaTested) {
       // The masked path: alpha is fetched before any depth is written.
       rasterize_triangle(
           t, tile_x0, tile_y0, tile_x1, tile_y1, pattern,
-          [&](int x, int y) { return alpha_passes(alpha, t, x, y); }, depth_test);
+          [&](int x, int y) { return alpha_passes(alpha, id, t, x, y); }, depth_test);
     } else {
       rasterize_triangle(t, tile_x0, tile_y0, tile_x1, tile_y1, pattern, depth_test);
     }

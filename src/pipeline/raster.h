@@ -34,14 +34,17 @@ inline void rasterize_triangle(const TriangleSetup& t, int x0, int y0, int x1, i
   const int64_t cy = int64_t(y0) * kSubpixelScale + kSubpixelScale / 2;
   int64_t row[3], sample_offset[8][3];
   float depth_offset[8];
-  for (int k = 0; k < 3; ++k) row[k] = t.a[k] * cx + t.b[k] * cy + t.c[k] + t.bias[k];
+  for (int k = 0; k < 3; ++k) row[k] = int64_t(t.a[k]) * cx + int64_t(t.b[k]) * cy + t.c[k];
   for (int s = 0; s < samples; ++s) {
     int64_t ox = pattern.offset[s][0] * kSampleUnit, oy = pattern.offset[s][1] * kSampleUnit;
-    for (int k = 0; k < 3; ++k) sample_offset[s][k] = t.a[k] * ox + t.b[k] * oy;
+    for (int k = 0; k < 3; ++k) sample_offset[s][k] = int64_t(t.a[k]) * ox + int64_t(t.b[k]) * oy;
     depth_offset[s] = t.dz_dx * float(ox) + t.dz_dy * float(oy);
   }
-  const int64_t step_x[3] = {t.a[0] * kSubpixelScale, t.a[1] * kSubpixelScale, t.a[2] * kSubpixelScale};
-  const int64_t step_y[3] = {t.b[0] * kSubpixelScale, t.b[1] * kSubpixelScale, t.b[2] * kSubpixelScale};
+  const int64_t step_x[3] = {int64_t(t.a[0]) * kSubpixelScale, int64_t(t.a[1]) * kSubpixelScale,
+                             int64_t(t.a[2]) * kSubpixelScale};
+  const int64_t step_y[3] = {int64_t(t.b[0]) * kSubpixelScale, int64_t(t.b[1]) * kSubpixelScale,
+                             int64_t(t.b[2]) * kSubpixelScale};
+  const int64_t x_ref = depth_reference_x(t), y_ref = depth_reference_y(t);
   // How far an edge value can rise or fall from a block's first pixel centre to any sample of the
   // block: the block's extent along the edge's gradient plus the sample offsets.
   int64_t block_rise[3], block_fall[3];
@@ -75,7 +78,7 @@ inline void rasterize_triangle(const TriangleSetup& t, int x0, int y0, int x1, i
         int64_t e0 = e_block[0] + step_y[0] * (y - by), e1 = e_block[1] + step_y[1] * (y - by),
                 e2 = e_block[2] + step_y[2] * (y - by);
         const float z_row =
-            t.z_ref + t.dz_dy * float(cy - t.y_ref + int64_t(y - y0) * kSubpixelScale);
+            t.z_ref + t.dz_dy * float(cy - y_ref + int64_t(y - y0) * kSubpixelScale);
         for (int x = bx; x <= bx1; ++x) {
           unsigned mask = all_samples;
           if (!inside) {
@@ -89,7 +92,7 @@ inline void rasterize_triangle(const TriangleSetup& t, int x0, int y0, int x1, i
           }
           if (mask && pixel_passes(x, y)) {
             const float z =
-                z_row + t.dz_dx * float(cx - t.x_ref + int64_t(x - x0) * kSubpixelScale);
+                z_row + t.dz_dx * float(cx - x_ref + int64_t(x - x0) * kSubpixelScale);
             for (int s = 0; s < samples; ++s)
               if (mask & (1u << s)) visit(x, y, s, z + depth_offset[s]);
           }

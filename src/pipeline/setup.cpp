@@ -55,10 +55,11 @@ struct ScreenVertex {
   glm::vec3 bary;
 };
 
-// Builds the TriangleSetup of one snapped, non-degenerate, already oriented (area2 > 0) piece.
+// Builds the TriangleSetup and TriangleAttributes of one snapped, non-degenerate, already oriented (area2 > 0) piece.
 // Returns false when it covers no pixel of the image.
 bool build_setup(const ScreenVertex v[3], int64_t area2, const FrameView& view, uint32_t source,
-                 bool back_facing, bool alpha_tested, TriangleSetup& out) {
+                 bool back_facing, bool alpha_tested, TriangleSetup& out,
+                 TriangleAttributes& attributes) {
   int64_t min_x = std::min({v[0].x, v[1].x, v[2].x}), max_x = std::max({v[0].x, v[1].x, v[2].x});
   int64_t min_y = std::min({v[0].y, v[1].y, v[2].y}), max_y = std::max({v[0].y, v[1].y, v[2].y});
   // Every sample lies strictly inside its pixel, so the pixels whose area meets the box are
@@ -69,25 +70,27 @@ bool build_setup(const ScreenVertex v[3], int64_t area2, const FrameView& view, 
   out.max_y = int(std::min<int64_t>(view.height - 1, floor_div(max_y, kSubpixelScale)));
   if (out.min_x > out.max_x || out.min_y > out.max_y) return false;
 
+  out.flags = alpha_tested ? kAlphaTested : 0;
+  int64_t exact_c[3];
   for (int k = 0; k < 3; ++k) {
     const ScreenVertex& from = v[(k + 1) % 3];
     const ScreenVertex& to = v[(k + 2) % 3];
     int64_t dx = to.x - from.x, dy = to.y - from.y;
-    out.a[k] = -dy;
-    out.b[k] = dx;
-    out.c[k] = dy * from.x - dx * from.y;
+    out.a[k] = int32_t(-dy);
+    out.b[k] = int32_t(dx);
+    exact_c[k] = dy * from.x - dx * from.y;
     // D3D10 top-left rule, image space with y down and the inside on the positive side: a left
-    // edge runs upwards (dy < 0), a top edge is horizontal and runs rightwards.
+    // edge runs upwards (dy < 0), a top edge is horizontal and runs rightwards. Samples exactly
+    // on any other edge are out: E ≥ 1 there, i.e. E - 1 ≥ 0.
     bool top_left = dy < 0 || (dy == 0 && dx > 0);
-    out.bias[k] = top_left ? 0 : -1;
+    out.c[k] = top_left ? exact_c[k] : exact_c[k] - 1;
+    if (!top_left) out.flags |= kNotTopLeft << k;
   }
-  out.area2 = area2;
 
-  out.x_ref = int64_t(out.min_x) * kSubpixelScale + kSubpixelScale / 2;
-  out.y_ref = int64_t(out.min_y) * kSubpixelScale + kSubpixelScale / 2;
+  const int64_t x_ref = depth_reference_x(out), y_ref = depth_reference_y(out);
   double z_ref = 0, dz_dx = 0, dz_dy = 0;
   for (int k = 0; k < 3; ++k) {
-    double e = double(out.a[k] * out.x_ref + out.b[k] * out.y_ref + out.c[k]);
+    double e = double(int64_t(out.a[k]) * x_ref + int64_t(out.b[k]) * y_ref + exact_c[k]);
     z_ref += e * v[k].z;
     dz_dx += double(out.a[k]) * v[k].z;
     dz_dy += double(out.b[k]) * v[k].z;
@@ -97,20 +100,21 @@ bool build_setup(const ScreenVertex v[3], int64_t area2, const FrameView& view, 
   double max_slope = std::max(std::abs(dz_dx), std::abs(dz_dy)) / double(area2) * kSubpixelScale;
   out.z_ref = float(z_ref / double(area2) + view.depth_bias_constant +
                     view.depth_bias_slope * max_slope);
+  attributes.area2 = area2;
   for (int k = 0; k < 3; ++k) {
-    out.inv_w[k] = v[k].inv_w;
-    out.source_bary[k] = v[k].bary;
+    attributes.inv_w[k] = v[k].inv_w;
+    attributes.source_bary[k] = v[k].bary;
   }
-  out.source = source;
-  out.back_facing = back_facing;
-  out.alpha_tested = alpha_tested;
+  attributes.source = source;
+  attributes.back_facing = back_facing;
   return true;
 }
 
 SetupCounts setup_range(const VertexBuffer& vertices, const std::vector<SourceTriangle>& triangles,
                         const FrameView& view, uint32_t begin, uint32_t end,
-                        std::vector<TriangleSetup>& out) {
+                        std::vector<TriangleSetup>& out, std::vector<TriangleAttributes>& out_attributes) {
   out.clear();
+  out_attributes.clear();
   SetupCounts counts;
   const glm::vec4 frustum[6] = {{1, 0, 0, 1}, {-1, 0, 0, 1}, {0, 1, 0, 1},
                                 {0, -1, 0, 1}, {0, 0, 1, 1}, {0, 0, -1, 1}};
@@ -180,7 +184,11 @@ SetupCounts setup_range(const VertexBuffer& vertices, const std::vector<SourceTr
       }
       survived = true;
       TriangleSetup setup;
-      if (build_setup(v, area2, view, t, !front, tri.alpha_tested, setup)) out.push_back(setup);
+      TriangleAttributes attributes;
+      if (build_setup(v, area2, view, t, !front, tri.alpha_tested, setup, attributes)) {
+        out.push_back(setup);
+        out_attributes.push_back(attributes);
+      }
     }
     counts.after_cull += survived;
   }
@@ -192,15 +200,19 @@ SetupCounts setup_range(const VertexBuffer& vertices, const std::vector<SourceTr
 
 SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTriangle>& triangles,
                       const FrameView& view, int threads, SetupChunks& chunks,
-                      std::vector<TriangleSetup>& out) {
+                      std::vector<TriangleSetup>& out, std::vector<TriangleAttributes>& attributes) {
   constexpr uint32_t kChunk = 8192;
   const int count = int((triangles.size() + kChunk - 1) / kChunk);
-  if (int(chunks.pieces.size()) < count) chunks.pieces.resize(count);
+  if (int(chunks.pieces.size()) < count) {
+    chunks.pieces.resize(count);
+    chunks.attribute_pieces.resize(count);
+  }
   chunks.counts.assign(count, SetupCounts{});
   parallel_for(count, threads, [&](int c) {
     uint32_t begin = uint32_t(c) * kChunk;
     uint32_t end = uint32_t(std::min<size_t>(triangles.size(), size_t(begin) + kChunk));
-    chunks.counts[c] = setup_range(vertices, triangles, view, begin, end, chunks.pieces[c]);
+    chunks.counts[c] = setup_range(vertices, triangles, view, begin, end, chunks.pieces[c],
+                                   chunks.attribute_pieces[c]);
   });
   // Joined in chunk order, the pieces keep submission order: ids are the same for any thread
   // count.
@@ -211,8 +223,11 @@ SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTria
     offset[c + 1] = offset[c] + chunks.pieces[c].size();
   }
   out.resize(offset[count]);
+  attributes.resize(offset[count]);
   parallel_for(count, threads, [&](int c) {
     std::copy(chunks.pieces[c].begin(), chunks.pieces[c].end(), out.begin() + offset[c]);
+    std::copy(chunks.attribute_pieces[c].begin(), chunks.attribute_pieces[c].end(),
+              attributes.begin() + offset[c]);
   });
   total.after_clip = out.size();
   return total;

@@ -14,9 +14,10 @@ namespace {
 
 glm::vec3 shade_pixel(const ShadeInputs& in, uint32_t id, int x, int y) {
   const TriangleSetup& t = (*in.triangles)[id];
-  const SourceTriangle& source = (*in.sources)[t.source];
+  const TriangleAttributes& attributes = (*in.attributes)[id];
+  const SourceTriangle& source = (*in.sources)[attributes.source];
   const VertexBuffer& v = *in.vertices;
-  const PixelBarycentrics pb = interpolate_pixel(t, x, y);
+  const PixelBarycentrics pb = interpolate_pixel(t, attributes, x, y);
   const glm::vec3 position = interpolate_vertex(v.world, source, pb.b);
   const glm::vec3 normal = interpolate_vertex(v.normal, source, pb.b);
   const glm::vec2 uv = interpolate_vertex(v.uv, source, pb.b);
@@ -35,7 +36,7 @@ glm::vec3 shade_pixel(const ShadeInputs& in, uint32_t id, int x, int y) {
                                     texel, material.bump_multiplier);
   }
   // A back face (kept by cull none or front) is lit from the side the viewer sees (SPEC §4).
-  if (t.back_facing) surface.normal = -surface.normal;
+  if (attributes.back_facing) surface.normal = -surface.normal;
   glm::vec3 to_eye = in.view->eye - position;
   float eye_distance = glm::length(to_eye);
   surface.to_eye = eye_distance > 0.0f ? to_eye / eye_distance : surface.normal;

@@ -11,8 +11,8 @@ void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int t
                      ShadowWork& work, ShadowMapSet& set) {
   const int size = options.shadow_map_size;
   // Alpha-tested surfaces cut their shadows too (SPEC §4), sampled as the image samples them.
-  const AlphaTestInputs alpha{&scene, &work.vertices, &work.sources, options.filter,
-                              options.anisotropy};
+  const AlphaTestInputs alpha{&scene, &work.vertices, &work.sources, &work.attributes,
+                              options.filter, options.anisotropy};
   glm::vec3 lo, hi;
   scene.world_bounds(lo, hi);
   set.maps.resize(scene.lights.size());
@@ -32,7 +32,8 @@ void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int t
                                      ? kShadowBiasConstantOrthographic
                                      : kShadowBiasConstantPerspective;
       run_vertex(scene, view, threads, work.vertices, work.sources);
-      run_setup(work.vertices, work.sources, view, threads, work.setup_chunks, work.triangles);
+      run_setup(work.vertices, work.sources, view, threads, work.setup_chunks, work.triangles,
+                work.attributes);
       run_bin(work.triangles, view, work.bins);
       work.visibility.width = work.visibility.height = size;
       work.visibility.samples = 1;

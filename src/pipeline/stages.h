@@ -41,11 +41,12 @@ void run_vertex(const SceneData& scene, const FrameView& view, int threads, Vert
 // (scratch kept between frames) and joined in submission order.
 struct SetupChunks {
   std::vector<std::vector<TriangleSetup>> pieces;
+  std::vector<std::vector<TriangleAttributes>> attribute_pieces;
   std::vector<SetupCounts> counts;
 };
 SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTriangle>& triangles,
                       const FrameView& view, int threads, SetupChunks& chunks,
-                      std::vector<TriangleSetup>& out);
+                      std::vector<TriangleSetup>& out, std::vector<TriangleAttributes>& attributes);
 
 // bin.cpp: sorts triangle ids into 64×64 tiles, keeping submission order per tile.
 void run_bin(const std::vector<TriangleSetup>& triangles, const FrameView& view, TileBins& bins);
@@ -55,6 +56,7 @@ struct AlphaTestInputs {
   const SceneData* scene;
   const VertexBuffer* vertices;
   const std::vector<SourceTriangle>* sources;
+  const std::vector<TriangleAttributes>* attributes;
   TextureFilter filter;
   int anisotropy;
 };
@@ -71,6 +73,7 @@ struct ShadeInputs {
   const VertexBuffer* vertices;
   const std::vector<SourceTriangle>* sources;
   const std::vector<TriangleSetup>* triangles;
+  const std::vector<TriangleAttributes>* attributes;
   const VisibilityBuffer* visibility;
   TextureFilter filter;
   int anisotropy;
@@ -87,6 +90,7 @@ struct ShadowWork {
   std::vector<SourceTriangle> sources;
   SetupChunks setup_chunks;
   std::vector<TriangleSetup> triangles;
+  std::vector<TriangleAttributes> attributes;
   TileBins bins;
   VisibilityBuffer visibility;
 };

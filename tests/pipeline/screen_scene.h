@@ -48,10 +48,11 @@ struct TestScene {
     triangle(ia, ib, ic);
   }
 
-  std::vector<TriangleSetup> setup() const {
+  std::vector<TriangleSetup> setup(std::vector<TriangleAttributes>* attributes = nullptr) const {
     std::vector<TriangleSetup> setups;
+    std::vector<TriangleAttributes> unused;
     SetupChunks chunks;
-    run_setup(vertices, triangles, view, 1, chunks, setups);
+    run_setup(vertices, triangles, view, 1, chunks, setups, attributes ? *attributes : unused);
     return setups;
   }
 

@@ -21,9 +21,10 @@ UvGradient gradient_of(glm::vec2 uv_x, glm::vec2 uv_y, double w = 1.0) {
   uint32_t a = scene.vertex(0, 0, 0, w), b = scene.vertex(0, 64, 0, w), c = scene.vertex(64, 0, 0, w);
   scene.triangle(a, b, c);
   scene.vertices.uv = {glm::vec2(0.0f), uv_y, uv_x};
-  std::vector<TriangleSetup> setups = scene.setup();
+  std::vector<TriangleAttributes> attributes;
+  std::vector<TriangleSetup> setups = scene.setup(&attributes);
   EXPECT_EQ(setups.size(), 1u);
-  PixelBarycentrics pb = interpolate_pixel(setups[0], 10, 20);
+  PixelBarycentrics pb = interpolate_pixel(setups[0], attributes[0], 10, 20);
   return uv_gradient(scene.vertices, scene.triangles[0], pb);
 }
 
