@@ -90,6 +90,7 @@ struct TriangleAttributes {
 };
 
 // Per sample: the id (index into TriangleSetup[]) of the nearest triangle and its depth.
+// Depth-only passes leave `triangle` empty.
 struct VisibilityBuffer {
   int width = 0, height = 0, samples = 1;
   std::vector<uint32_t> triangle;  // (y*width + x)*samples + s

@@ -23,6 +23,21 @@ bool alpha_passes(const AlphaTestInputs& in, uint32_t id, const TriangleSetup& t
   return alpha >= 0.5f;
 }
 
+// One triangle of a tile's bin, through the masked path when it is alpha-tested: alpha is
+// fetched before any depth is written.
+template <typename DepthTest>
+void rasterize_tile_triangle(uint32_t id, const TriangleSetup& t, int x0, int y0, int x1, int y1,
+                             const SamplePattern& pattern, const AlphaTestInputs& alpha,
+                             DepthTest&& depth_test) {
+  if (t.flags & kAlphaTested) {
+    rasterize_triangle(
+        t, x0, y0, x1, y1, pattern, [&](int x, int y) { return alpha_passes(alpha, id, t, x, y); },
+        depth_test);
+  } else {
+    rasterize_triangle(t, x0, y0, x1, y1, pattern, depth_test);
+  }
+}
+
 }  // namespace
 
 const SamplePattern& sample_pattern(int samples) {
@@ -54,30 +69,32 @@ void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleS
   for (int y = tile_y0; y <= tile_y1; ++y) {
     size_t row = (size_t(y) * visibility.width + tile_x0) * samples;
     size_t count = size_t(tile_x1 - tile_x0 + 1) * samples;
-    std::fill_n(&visibility.triangle[row], count, kNoTriangle);
+    if (!visibility.triangle.empty()) std::fill_n(&visibility.triangle[row], count, kNoTriangle);
     std::fill_n(&visibility.depth[row], count, 1.0f);
   }
 
-  uint32_t* ids = visibility.triangle.data();
+  uint32_t* ids = visibility.triangle.empty() ? nullptr : visibility.triangle.data();
   float* depths = visibility.depth.data();
   const size_t width = size_t(visibility.width);
+  if (ids == nullptr) {
+    // Depth only (shadow maps): no ids to keep.
+    for (uint32_t id : bins.triangles[tile])
+      rasterize_tile_triangle(id, triangles[id], tile_x0, tile_y0, tile_x1, tile_y1, pattern, alpha,
+                              [&](int x, int y, int s, float z) {
+                                size_t i = (size_t(y) * width + x) * samples + s;
+                                depths[i] = std::min(depths[i], z);
+                              });
+    return;
+  }
   for (uint32_t id : bins.triangles[tile]) {
-    const TriangleSetup& t = triangles[id];
-    auto depth_test = [&](int x, int y, int s, float z) {
-      size_t i = (size_t(y) * width + x) * samples + s;
-      if (z < depths[i]) {
-        depths[i] = z;
-        ids[i] = id;
-      }
-    };
-    if (t.flags & kAlphaTested) {
-      // The masked path: alpha is fetched before any depth is written.
-      rasterize_triangle(
-          t, tile_x0, tile_y0, tile_x1, tile_y1, pattern,
-          [&](int x, int y) { return alpha_passes(alpha, id, t, x, y); }, depth_test);
-    } else {
-      rasterize_triangle(t, tile_x0, tile_y0, tile_x1, tile_y1, pattern, depth_test);
-    }
+    rasterize_tile_triangle(id, triangles[id], tile_x0, tile_y0, tile_x1, tile_y1, pattern, alpha,
+                            [&](int x, int y, int s, float z) {
+                              size_t i = (size_t(y) * width + x) * samples + s;
+                              if (z < depths[i]) {
+                                depths[i] = z;
+                                ids[i] = id;
+                              }
+                            });
   }
 }
 

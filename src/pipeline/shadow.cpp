@@ -18,7 +18,11 @@ void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int t
   set.maps.resize(scene.lights.size());
   for (size_t l = 0; l < scene.lights.size(); ++l) {
     ShadowMap& map = set.maps[l];
-    map = plan_shadow_map(scene.lights[l], size, lo, hi);
+    ShadowMap planned = plan_shadow_map(scene.lights[l], size, lo, hi);
+    // Keep last frame's depth storage: steady-state frames allocate nothing here.
+    for (size_t f = 0; f < planned.faces.size() && f < map.faces.size(); ++f)
+      planned.faces[f].depth.swap(map.faces[f].depth);
+    map = std::move(planned);
     for (ShadowFace& face : map.faces) {
       FrameView view;
       view.width = view.height = size;
@@ -37,12 +41,14 @@ void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int t
       run_bin(work.triangles, view, work.bins);
       work.visibility.width = work.visibility.height = size;
       work.visibility.samples = 1;
-      work.visibility.triangle.resize(size_t(size) * size);
+      work.visibility.triangle.clear();  // depth only
+      // Draw straight into the face's own storage (kept from the last frame): no copy.
+      work.visibility.depth.swap(face.depth);
       work.visibility.depth.resize(size_t(size) * size);
       parallel_for(work.bins.tiles_x * work.bins.tiles_y, threads, [&](int tile) {
         run_raster_tile(tile, work.bins, work.triangles, alpha, work.visibility);
       });
-      face.depth = work.visibility.depth;
+      face.depth.swap(work.visibility.depth);
     }
   }
 }
