@@ -12,8 +12,10 @@ namespace {
 
 // The 8-bit sRGB encoding of clamp(L, 0, 1), rounded to nearest: code k is output exactly when
 // L lies in [t(k-1), t(k)), where t(k) is the linear value whose exact encoding is (k+0.5)/255.
-// Searching these 255 thresholds gives the correctly rounded code of the exact IEC 61966-2-1
-// curve, with no pow() per pixel.
+// Comparing with these 255 thresholds gives the correctly rounded code of the exact
+// IEC 61966-2-1 curve with no pow() per pixel. A 4096-bucket table gives the code at the start
+// of L's bucket; the curve's slope never exceeds 12.92, i.e. 12.92·255 < 4096 codes per unit,
+// so at most one threshold falls inside a bucket and one comparison finishes the job.
 class SrgbEncoder {
  public:
   SrgbEncoder() {
@@ -21,17 +23,25 @@ class SrgbEncoder {
       double e = (k + 0.5) / 255.0;
       threshold_[k] = float(e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4));
     }
+    threshold_[255] = INFINITY;
+    for (int b = 0; b < kBuckets; ++b) {
+      float start = float(b) / kBuckets;
+      int code = 0;
+      while (code < 255 && threshold_[code] <= start) ++code;
+      bucket_code_[b] = uint8_t(code);
+    }
   }
   uint8_t encode(float linear) const {
-    // Branch-free binary search for the number of thresholds ≤ linear (NaN encodes as 0).
-    int code = 0;
-    for (int step = 128; step > 0; step /= 2)
-      if (code + step <= 255 && threshold_[code + step - 1] <= linear) code += step;
-    return uint8_t(code);
+    if (!(linear > 0.0f)) return 0;  // also NaN
+    if (linear >= 1.0f) return 255;
+    int code = bucket_code_[int(linear * kBuckets)];
+    return uint8_t(code + (linear >= threshold_[code] ? 1 : 0));
   }
 
  private:
-  float threshold_[255];
+  static constexpr int kBuckets = 4096;
+  float threshold_[256];
+  uint8_t bucket_code_[kBuckets];
 };
 
 }  // namespace
