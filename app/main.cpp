@@ -1,7 +1,8 @@
-// The facet command line (SPEC §2): render, info, bench. Built only on the public API.
+// The facet command line (SPEC §2): render, view, info, bench. Built only on the public API.
 // Exit codes: 0 success; 2 bad usage or bad input ("error: FILE[:LINE]: ..."); 1 anything else.
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cinttypes>
 #include <cstdio>
 #include <filesystem>
 #include <fmt/core.h>
@@ -11,6 +12,9 @@
 
 #include "facet/facet.h"
 #include "facet/image_file.h"
+#if FACET_HAVE_VIEWER
+#include "facet/viewer.h"
+#endif
 
 namespace {
 
@@ -23,6 +27,7 @@ struct RenderFlags {
   std::optional<int> msaa, ssaa, anisotropy, shadow_map_size, threads;
   std::optional<float> fov, exposure;
   bool strict = false;
+  bool cache_shadows = false;
   facet::Limits limits;
 };
 
@@ -45,6 +50,8 @@ void add_render_flags(CLI::App& app, RenderFlags& f) {
   app.add_option("--fov", f.fov, "vertical field of view in degrees");
   app.add_option("--exposure", f.exposure, "exposure multiplier before the sRGB encode");
   app.add_flag("--strict", f.strict, "treat every warning as an error (exit 2)");
+  app.add_flag("--cache-shadows", f.cache_shadows,
+               "reuse shadow maps while lights and geometry stay put (bench: not rebuilt per frame)");
   app.add_option("--max-file-size", f.limits.max_file_bytes, "limit: bytes per input file")
       ->capture_default_str();
   app.add_option("--max-triangles", f.limits.max_triangles, "limit: triangles in the scene")
@@ -107,6 +114,7 @@ facet::Scene load_scene(const RenderFlags& f) {
   if (f.anisotropy) o.anisotropy = *f.anisotropy;
   if (f.shadow_map_size) o.shadow_map_size = *f.shadow_map_size;
   if (f.threads) o.threads = *f.threads;
+  if (f.cache_shadows) o.cache_shadows = true;
   if (f.exposure) o.exposure = *f.exposure;
   if (f.filter)
     o.filter = parse_choice<facet::TextureFilter>(
@@ -140,10 +148,12 @@ std::string stats_json(const facet::FrameStats& s, uint64_t peak_rss_kb) {
   return fmt::format(
       "{{\"ms\":{{\"vertex\":{:.3f},\"setup\":{:.3f},\"bin\":{:.3f},\"raster\":{:.3f},"
       "\"shade\":{:.3f},\"resolve\":{:.3f},\"shadow\":{:.3f},\"total\":{:.3f}}},"
-      "\"triangles\":{{\"in\":{},\"after_cull\":{},\"after_clip\":{}}},\"threads\":{},"
+      "\"triangles\":{{\"in\":{},\"after_cull\":{},\"after_clip\":{}}},"
+      "\"shadow_faces_drawn\":{},\"threads\":{},"
       "\"peak_memory_bytes\":{}}}",
       s.vertex_ms, s.setup_ms, s.bin_ms, s.raster_ms, s.shade_ms, s.resolve_ms, s.shadow_ms,
-      s.total_ms, s.triangles_in, s.triangles_after_cull, s.triangles_after_clip, s.threads,
+      s.total_ms, s.triangles_in, s.triangles_after_cull, s.triangles_after_clip,
+      s.shadow_faces_drawn, s.threads,
       peak_rss_kb * 1024);
 }
 
@@ -153,7 +163,7 @@ uint64_t peak_rss_kb() {
   char line[256];
   uint64_t kb = 0;
   while (std::fgets(line, sizeof line, status))
-    if (std::sscanf(line, "VmHWM: %lu kB", &kb) == 1) break;
+    if (std::sscanf(line, "VmHWM: %" SCNu64 " kB", &kb) == 1) break;
   std::fclose(status);
   return kb;
 }
@@ -214,6 +224,37 @@ int run_bench(const RenderFlags& f, int frames, int warmup) {
   return 0;
 }
 
+// What `facet view` adds to the render options (SPEC §8).
+struct ViewFlags {
+  std::string window;  // empty: the build's default
+  std::string hud = "on";
+  int frames = 0;
+  std::string screenshot;
+  int hold_ms = 0;
+};
+
+int run_view(const RenderFlags& f, const ViewFlags& v) {
+#if FACET_HAVE_VIEWER
+  facet::ViewerOptions options;
+  options.window = v.window;
+  options.hud = v.hud == "on";
+  options.frames = v.frames;
+  options.screenshot = v.screenshot;
+  options.hold_ms = v.hold_ms;
+  options.title = "facet - " + f.input;
+  // Everything about the window is checked before the scene loads, so a typo costs no time.
+  if (options.window.empty()) options.window = facet::default_window_backend();
+  facet::check_viewer_options(options);
+  facet::Scene scene = load_scene(f);
+  return facet::run_viewer(scene, options);
+#else
+  (void)f;
+  (void)v;
+  throw facet::InputError(
+      "facet view: this build has no window back-end (it needs SDL2, or the Windows build)");
+#endif
+}
+
 int run_info(const RenderFlags& f) {
   facet::Scene scene = load_scene(f);
   facet::SceneInfo info = scene.info();
@@ -238,7 +279,7 @@ int main(int argc, char** argv) {
   bool show_version = false;
   app.add_flag("--version", show_version, "print version, build, SIMD targets and backends");
 
-  RenderFlags render_flags, bench_flags, info_flags;
+  RenderFlags render_flags, bench_flags, info_flags, view_flags;
   std::string output, depth, linear;
   bool stats = false;
   CLI::App* render = app.add_subcommand("render", "render INPUT to a PNG");
@@ -247,6 +288,23 @@ int main(int argc, char** argv) {
   render->add_option("--depth", depth, "also write window depth (.npy or .pfm)");
   render->add_option("--linear", linear, "also write linear RGB before exposure (.npy or .pfm)");
   render->add_flag("--stats", stats, "print per-stage times and counts as JSON on stdout");
+
+  ViewFlags view;
+  CLI::App* view_app = app.add_subcommand("view", "open INPUT in an interactive window (F1: keys)");
+  add_render_flags(*view_app, view_flags);
+  view_app->add_option("--window", view.window, "window back-end: sdl, or gdi on Windows")
+      ->check(CLI::IsMember({"sdl", "gdi"}));
+  view_app->add_option("--hud", view.hud, "overlay with fps, stage times and settings: on, off")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  view_app->add_option("--frames", view.frames,
+                       "render this many frames, present each, then exit (0 = interactive)")
+      ->capture_default_str();
+  view_app->add_option("--screenshot", view.screenshot,
+                       "with --frames: save the last presented frame (PNG)");
+  view_app->add_option("--hold-ms", view.hold_ms,
+                       "with --frames: keep the last frame on screen this long before exiting")
+      ->capture_default_str();
 
   int frames = 10, warmup = 2;
   CLI::App* bench = app.add_subcommand("bench", "time N frames of INPUT; JSON on stdout");
@@ -277,6 +335,7 @@ int main(int argc, char** argv) {
     }
     if (render->parsed()) return run_render(render_flags, output, depth, linear, stats);
     if (bench->parsed()) return run_bench(bench_flags, frames, warmup);
+    if (view_app->parsed()) return run_view(view_flags, view);
     if (info->parsed()) return run_info(info_flags);
     fmt::print(stderr, "{}", app.help());
     return 2;

@@ -49,6 +49,9 @@ struct RenderOptions {
   int anisotropy = 16;
   ShadowMode shadows = ShadowMode::kOff;
   int shadow_map_size = 1024;
+  // Keep shadow maps from the previous frame while neither the lights nor the geometry moved
+  // (`--cache-shadows`; always on in `facet view`). Off: rebuilt every frame.
+  bool cache_shadows = false;
   CullMode cull = CullMode::kBack;
   int threads = 0;  // 0 = all cores
   float exposure = 1;
@@ -132,6 +135,7 @@ struct FrameStats {
   uint64_t triangles_in = 0;          // submitted
   uint64_t triangles_after_cull = 0;  // survived frustum and face culling
   uint64_t triangles_after_clip = 0;  // rasterized, after near/far/guard-band clipping
+  int shadow_faces_drawn = 0;         // shadow-map faces drawn this frame (0 when cached)
   int threads = 1;
 };
 

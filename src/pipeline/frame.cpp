@@ -77,7 +77,12 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
   const bool shadows = options.shadows != ShadowMode::kOff && !scene.lights.empty();
   const ShadowSource* shadow_source = nullptr;
   if (shadows && options.shadows == ShadowMode::kMap) {
-    run_shadow_maps(scene, options, stats.threads, shadow_work_, shadow_maps_);
+    ShadowMapKey key = shadow_map_key(scene, options);
+    if (!options.cache_shadows || !(key == shadow_key_)) {
+      run_shadow_maps(scene, options, stats.threads, shadow_work_, shadow_maps_);
+      shadow_key_ = std::move(key);
+      for (const ShadowMap& map : shadow_maps_.maps) stats.shadow_faces_drawn += int(map.faces.size());
+    }
     shadow_source = &shadow_maps_;
   } else if (shadows) {
     // The BVH is kept while the scene's geometry stays the same (RayShadows::update).

@@ -23,6 +23,7 @@ class FrameRenderer {
   std::vector<glm::vec3> linear_;
   ShadowWork shadow_work_;
   ShadowMapSet shadow_maps_;
+  ShadowMapKey shadow_key_;  // what shadow_maps_ were drawn for
   RayShadows ray_shadows_;
 };
 

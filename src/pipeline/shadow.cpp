@@ -53,4 +53,22 @@ void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int t
   }
 }
 
+ShadowMapKey shadow_map_key(const SceneData& scene, const RenderOptions& options) {
+  ShadowMapKey key;
+  key.scene = &scene;
+  key.size = options.shadow_map_size;
+  key.filter = options.filter;
+  key.anisotropy = options.anisotropy;
+  for (const Light& light : scene.lights)
+    key.lights.insert(key.lights.end(),
+                      {float(light.type), light.position.x, light.position.y, light.position.z,
+                       light.direction.x, light.direction.y, light.direction.z, light.cos_outer});
+  for (const Object& object : scene.objects) {
+    const float* m = &object.model[0][0];
+    key.objects.insert(key.objects.end(), m, m + 16);
+    key.geometry.push_back(object.geometry.get());
+  }
+  return key;
+}
+
 }  // namespace facet

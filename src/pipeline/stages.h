@@ -97,6 +97,19 @@ struct ShadowWork {
 void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int threads,
                      ShadowWork& work, ShadowMapSet& maps);
 
+// What shadow maps depend on: when two frames' keys are equal, the maps can be reused.
+struct ShadowMapKey {
+  const SceneData* scene = nullptr;
+  int size = 0;
+  TextureFilter filter = TextureFilter::kNearest;  // the alpha test samples with it
+  int anisotropy = 0;
+  std::vector<float> lights;   // type, position, direction and cone of every light
+  std::vector<float> objects;  // model matrix of every object
+  std::vector<const void*> geometry;
+  bool operator==(const ShadowMapKey&) const = default;
+};
+ShadowMapKey shadow_map_key(const SceneData& scene, const RenderOptions& options);
+
 // resolve.cpp: averages ssaa×ssaa blocks, applies exposure and sRGB, and writes the nearest
 // covered depth per output pixel, for output rows [row_begin, row_end) of a framebuffer that
 // prepare_framebuffer sized.
