@@ -3,6 +3,7 @@
 // large allocation, no output (or temporary) left behind on failure, deterministic output, and
 // the side outputs (.npy/.pfm depth and linear colour, bench JSON, --version, info).
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -34,6 +35,7 @@ struct RunResult {
   std::string out;
   std::string err;
   double wall_s = 0;
+  double cpu_s = 0;  // user + system time of the child: what a limit check costs, load or not
 };
 
 std::string read_bytes(const std::string& path) {
@@ -127,8 +129,11 @@ class CliTest : public ::testing::Test {
       return result;
     }
     int status = 0;
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    struct rusage usage {};
+    while (wait4(pid, &status, 0, &usage) < 0 && errno == EINTR) {
     }
+    result.cpu_s = double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                   double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) * 1e-6;
     result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     result.out = read_bytes(out_path);
@@ -312,7 +317,7 @@ TEST_F(CliTest, FaceCountOverLimitIsRejectedQuickly) {
   }
   RunResult r = expect_input_error({"render", "huge.obj", "-o", "out.png"}, "error: huge.obj:");
   EXPECT_NE(r.err.find("triangle"), std::string::npos) << r.err;
-  EXPECT_LT(r.wall_s, 1.0);
+  EXPECT_LT(r.cpu_s, 1.0);
   fs::remove(path("huge.obj"));
 }
 
