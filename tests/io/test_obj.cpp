@@ -3,7 +3,6 @@
 // which must load with its documented triangle count or fail with an InputError.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <ctime>
 #include <cstdio>
 #include <filesystem>
@@ -438,16 +437,16 @@ TEST(ObjLoader, TenMillionFacesAreRejectedQuickly) {
   content.clear();
   content.shrink_to_fit();
   Diagnostics diagnostics;
-  const auto start = std::chrono::steady_clock::now();
+  // Processor time, not wall time: the check is about the work done, not the machine's load.
+  const std::clock_t start = std::clock();
   try {
     load(path, diagnostics);
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     EXPECT_TRUE(contains(e.what(), "big.obj:8000002: more than 8000000 triangles")) << e.what();
   }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::cout << "  rejected in " << seconds << " s\n";
+  const double seconds = double(std::clock() - start) / CLOCKS_PER_SEC;
+  std::cout << "  rejected in " << seconds << " s of processor time\n";
   EXPECT_LT(seconds, 1.0);
   fs::remove(path);
 }
