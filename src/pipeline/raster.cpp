@@ -4,6 +4,7 @@
 // visited in submission order, so ties keep the earlier triangle, as in OpenGL.
 #include "pipeline/raster.h"
 
+#include "pipeline/depth_span.h"
 #include "pipeline/interpolate.h"
 #include "pipeline/stages.h"
 #include "shading/lighting.h"
@@ -25,16 +26,17 @@ bool alpha_passes(const AlphaTestInputs& in, uint32_t id, const TriangleSetup& t
 
 // One triangle of a tile's bin, through the masked path when it is alpha-tested: alpha is
 // fetched before any depth is written.
-template <typename DepthTest>
+template <typename DepthTest, typename DepthSpan>
 void rasterize_tile_triangle(uint32_t id, const TriangleSetup& t, int x0, int y0, int x1, int y1,
                              const SamplePattern& pattern, const AlphaTestInputs& alpha,
-                             DepthTest&& depth_test) {
+                             DepthTest&& depth_test, DepthSpan&& depth_span) {
   if (t.flags & kAlphaTested) {
     rasterize_triangle(
         t, x0, y0, x1, y1, pattern, [&](int x, int y) { return alpha_passes(alpha, id, t, x, y); },
         depth_test);
   } else {
-    rasterize_triangle(t, x0, y0, x1, y1, pattern, depth_test);
+    rasterize_triangle(t, x0, y0, x1, y1, pattern, [](int, int) { return true; }, depth_test,
+                       depth_span);
   }
 }
 
@@ -79,22 +81,33 @@ void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleS
   if (ids == nullptr) {
     // Depth only (shadow maps): no ids to keep.
     for (uint32_t id : bins.triangles[tile])
-      rasterize_tile_triangle(id, triangles[id], tile_x0, tile_y0, tile_x1, tile_y1, pattern, alpha,
-                              [&](int x, int y, int s, float z) {
-                                size_t i = (size_t(y) * width + x) * samples + s;
-                                depths[i] = std::min(depths[i], z);
-                              });
+      rasterize_tile_triangle(
+          id, triangles[id], tile_x0, tile_y0, tile_x1, tile_y1, pattern, alpha,
+          [&](int x, int y, int s, float z) {
+            size_t i = (size_t(y) * width + x) * samples + s;
+            if (z < depths[i]) depths[i] = z;
+          },
+          [&](int x_first, int x_last, int y, float z_row, int32_t first_offset, float offset) {
+            depth_min_span(z_row, triangles[id].dz_dx, first_offset, offset, x_last - x_first + 1,
+                           depths + size_t(y) * width + x_first);
+          });
     return;
   }
   for (uint32_t id : bins.triangles[tile]) {
-    rasterize_tile_triangle(id, triangles[id], tile_x0, tile_y0, tile_x1, tile_y1, pattern, alpha,
-                            [&](int x, int y, int s, float z) {
-                              size_t i = (size_t(y) * width + x) * samples + s;
-                              if (z < depths[i]) {
-                                depths[i] = z;
-                                ids[i] = id;
-                              }
-                            });
+    rasterize_tile_triangle(
+        id, triangles[id], tile_x0, tile_y0, tile_x1, tile_y1, pattern, alpha,
+        [&](int x, int y, int s, float z) {
+          size_t i = (size_t(y) * width + x) * samples + s;
+          if (z < depths[i]) {
+            depths[i] = z;
+            ids[i] = id;
+          }
+        },
+        [&](int x_first, int x_last, int y, float z_row, int32_t first_offset, float offset) {
+          size_t i = size_t(y) * width + x_first;
+          depth_test_span(z_row, triangles[id].dz_dx, first_offset, offset, x_last - x_first + 1,
+                          depths + i, ids + i, id);
+        });
   }
 }
 

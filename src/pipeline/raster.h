@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <type_traits>
 
 #include "pipeline/frame_data.h"
 
@@ -16,10 +17,18 @@ constexpr int kRasterBlock = 8;
 // at least one covered sample, asks pixel_passes(x, y) once — the masked path of alpha-tested
 // triangles, evaluated at the pixel centre like the shading — and if it passes calls
 // visit(x, y, sample, depth) for each covered sample.
-template <typename PixelTest, typename Visit>
+//
+// With one sample per pixel, a run of pixels wholly inside the triangle may instead go to
+// span(x_first, x_last, y, z_row, first_offset, depth_offset) — the depth of pixel x is
+// (z_row + dz_dx · float(first_offset + 256·(x − x_first))) + depth_offset, exactly what visit()
+// would have been given — so that it can be tested with SIMD (depth_span.h). NoSpan: never.
+struct NoSpan {};
+
+template <typename PixelTest, typename Visit, typename Span = NoSpan>
 inline void rasterize_triangle(const TriangleSetup& t, int x0, int y0, int x1, int y1,
                                const SamplePattern& pattern, PixelTest&& pixel_passes,
-                               Visit&& visit) {
+                               Visit&& visit, Span&& span = NoSpan{}) {
+  constexpr bool kSpans = !std::is_same_v<std::decay_t<Span>, NoSpan>;
   x0 = std::max(x0, t.min_x);
   x1 = std::min(x1, t.max_x);
   y0 = std::max(y0, t.min_y);
@@ -79,6 +88,13 @@ inline void rasterize_triangle(const TriangleSetup& t, int x0, int y0, int x1, i
                 e2 = e_block[2] + step_y[2] * (y - by);
         const float z_row =
             t.z_ref + t.dz_dy * float(cy - y_ref + int64_t(y - y0) * kSubpixelScale);
+        if constexpr (kSpans) {
+          if (inside && samples == 1) {
+            span(bx, bx1, y, z_row,
+                 int32_t(cx - x_ref + int64_t(bx - x0) * kSubpixelScale), depth_offset[0]);
+            continue;
+          }
+        }
         for (int x = bx; x <= bx1; ++x) {
           unsigned mask = all_samples;
           if (!inside) {
