@@ -1,10 +1,13 @@
 // facet_reference: the conformance oracle and benchmark peer of issue 3. It renders facet's
 // scenes with OpenGL 3.3 core on Mesa's llvmpipe (EGL, surfaceless, no display), taking only the
 // triangles, materials and decoded textures from facet's loaders; rasterization, interpolation,
-// texture filtering and shading are GL's and the GLSL of reference_shaders.h (SPEC §4, §5).
+// texture filtering, shadow maps and shading are GL's and the GLSL of reference_shaders.h (SPEC
+// §4, §5). Shadow maps take only their face matrices from facet (plan_shadow_map), so both
+// renderers look from the same frusta; the depth passes, bias and PCF lookup are GL's.
 //
 //   facet_reference render INPUT -o OUT.png [--size WxH] [--msaa 1|4] [--filter F] [--linear F]
-//   facet_reference bench INPUT [--frames N] [--warmup N] [--size WxH] [--msaa 1|4]
+//                          [--shadows off|map] [--shadow-map-size N]
+//   facet_reference bench INPUT [--frames N] [--warmup N] [the same render options]
 //
 // Exit codes as facet's (SPEC §2): 2 for bad usage or input, 1 for GL failures (no llvmpipe,
 // a shader that does not compile, an incomplete framebuffer).
@@ -37,6 +40,7 @@
 #include "facet/image_file.h"
 #include "reference_shaders.h"
 #include "scene/scene.h"
+#include "shading/shadow_map.h"
 
 namespace facet::reference {
 namespace {
@@ -220,6 +224,7 @@ class GlScene {
     upload_textures(anisotropy_available);
     make_target();
     set_frame_uniforms();
+    if (options.shadows == ShadowMode::kMap && !scene.lights.empty()) make_shadow_maps();
     check_gl("uploading the scene");
   }
 
@@ -238,12 +243,19 @@ class GlScene {
     glDeleteVertexArrays(1, &empty_vertex_array_);
     glDeleteProgram(surface_program_);
     glDeleteProgram(encode_program_);
+    if (!shadow_fbos_.empty())
+      glDeleteFramebuffers(GLsizei(shadow_fbos_.size()), shadow_fbos_.data());
+    glDeleteTextures(1, &shadow_texture_);
+    glDeleteProgram(shadow_program_);
   }
   GlScene(const GlScene&) = delete;
   GlScene& operator=(const GlScene&) = delete;
 
   // Draws the frame and resolves it into the single-sample float image (not yet read back).
+  // The shadow maps are drawn again every frame, as facet rebuilds them (SPEC §2 `bench`),
+  // unless they are cached (bench --cache-shadows, like facet's) and already drawn.
   void draw() {
+    if (shadow_program_ && !(cache_shadows_ && shadow_maps_drawn_)) draw_shadow_maps();
     glBindFramebuffer(GL_FRAMEBUFFER, target_.draw_fbo);
     glViewport(0, 0, target_.width, target_.height);
     glClearColor(options_.background[0], options_.background[1], options_.background[2], 1.0f);
@@ -288,6 +300,11 @@ class GlScene {
     }
   }
 
+  // Shadow map faces drawn each frame (all lights together); 0 with shadows off.
+  int shadow_face_count() const { return int(shadow_faces_.size()); }
+  // Keep the shadow maps of the first frame (the scene is static here).
+  void cache_shadows() { cache_shadows_ = true; }
+
   // Bench only: exposure, clamp and sRGB into an 8-bit image on the GPU, as facet's resolve does.
   void encode() {
     glBindFramebuffer(GL_FRAMEBUFFER, target_.encode_fbo);
@@ -316,6 +333,144 @@ class GlScene {
 
  private:
   GLint uniform(const char* name) const { return glGetUniformLocation(surface_program_, name); }
+
+  // Shadow maps (SPEC §5): facet's own plan of faces (plan_shadow_map, fitted to the same world
+  // bounds) gives the matrices; the depth images are GL's, drawn into DEPTH_COMPONENT32F layers
+  // of one 2D array texture (not a GL cube map: facet's faces have their own orientation and
+  // its PCF its own edge rule, which the GLSL lookup follows).
+  void make_shadow_maps() {
+    shadow_program_ = link_program(kShadowVertexShader, nullptr, kShadowFragmentShader);
+    const int size = options_.shadow_map_size;
+    glm::vec3 lo, hi;
+    scene_.world_bounds(lo, hi);
+    std::vector<GLint> first;
+    std::vector<glm::mat4> matrices;
+    std::vector<glm::vec3> forwards, rights, ups;
+    for (const Light& light : scene_.lights) {
+      ShadowMap plan = plan_shadow_map(light, size, lo, hi);
+      first.push_back(GLint(matrices.size()));
+      for (const ShadowFace& face : plan.faces) {
+        matrices.push_back(face.view_projection);
+        forwards.push_back(face.forward);
+        rights.push_back(face.right);
+        ups.push_back(face.up);
+        shadow_faces_.push_back({face.view_projection, plan.type == LightType::kDirectional
+                                                           ? kShadowBiasConstantOrthographic
+                                                           : kShadowBiasConstantPerspective});
+      }
+    }
+    const int faces = int(shadow_faces_.size());
+    if (faces > kMaxShadowFaces)
+      throw InputError(
+          fmt::format("the reference renderer draws at most {} shadow map faces, the "
+                      "scene's lights need {}",
+                      kMaxShadowFaces, faces));
+    GLint max_layers = 0;
+    glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &max_layers);
+    GLint max_size = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+    if (faces > max_layers || size > max_size)
+      throw InputError(
+          fmt::format("{} shadow map faces of {}² exceed this GL's limits", faces, size));
+
+    glGenTextures(1, &shadow_texture_);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, shadow_texture_);
+    glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_DEPTH_COMPONENT32F, size, size, faces, 0,
+                 GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
+    // texelFetch reads the stored depths themselves: no compare mode, no filtering, no mips.
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_COMPARE_MODE, GL_NONE);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAX_LEVEL, 0);
+    shadow_fbos_.resize(size_t(faces));
+    glGenFramebuffers(faces, shadow_fbos_.data());
+    for (int f = 0; f < faces; ++f) {
+      glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbos_[size_t(f)]);
+      glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, shadow_texture_, 0, f);
+      glDrawBuffer(GL_NONE);
+      glReadBuffer(GL_NONE);
+      check_complete("a shadow map framebuffer");
+    }
+
+    glUseProgram(shadow_program_);
+    shadow_uniforms_.model = glGetUniformLocation(shadow_program_, "u_model");
+    shadow_uniforms_.view_projection =
+        glGetUniformLocation(shadow_program_, "u_face_view_projection");
+    shadow_uniforms_.bias_constant = glGetUniformLocation(shadow_program_, "u_bias_constant");
+    shadow_uniforms_.d = glGetUniformLocation(shadow_program_, "u_d");
+    shadow_uniforms_.alpha_test = glGetUniformLocation(shadow_program_, "u_alpha_test");
+    shadow_uniforms_.has_map_kd = glGetUniformLocation(shadow_program_, "u_has_map_kd");
+    shadow_uniforms_.has_map_d = glGetUniformLocation(shadow_program_, "u_has_map_d");
+    shadow_uniforms_.map_d_uses_alpha = glGetUniformLocation(shadow_program_, "u_map_d_uses_alpha");
+    glUniform1f(glGetUniformLocation(shadow_program_, "u_bias_slope"), kShadowBiasSlope);
+    glUniform1i(glGetUniformLocation(shadow_program_, "u_map_kd"), 0);
+    glUniform1i(glGetUniformLocation(shadow_program_, "u_map_d"), 3);
+
+    glUseProgram(surface_program_);
+    first.resize(size_t(kMaxLights), -1);
+    glUniform1i(uniform("u_shadows"), 1);
+    glUniform1i(uniform("u_shadow_size"), size);
+    glUniform1iv(uniform("u_shadow_first"), kMaxLights, first.data());
+    glUniformMatrix4fv(uniform("u_face_view_projection"), faces, GL_FALSE,
+                       glm::value_ptr(matrices[0]));
+    glUniform3fv(uniform("u_face_forward"), faces, glm::value_ptr(forwards[0]));
+    glUniform3fv(uniform("u_face_right"), faces, glm::value_ptr(rights[0]));
+    glUniform3fv(uniform("u_face_up"), faces, glm::value_ptr(ups[0]));
+    check_gl("making the shadow maps");
+  }
+
+  // Every face's depth pass, objects in scene order like the image (ties keep the first drawn).
+  void draw_shadow_maps() {
+    const int size = options_.shadow_map_size;
+    glUseProgram(shadow_program_);
+    glViewport(0, 0, size, size);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_MULTISAMPLE);
+    glClearDepth(1.0);
+    for (size_t f = 0; f < shadow_faces_.size(); ++f) {
+      glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbos_[f]);
+      glClear(GL_DEPTH_BUFFER_BIT);
+      glUniformMatrix4fv(shadow_uniforms_.view_projection, 1, GL_FALSE,
+                         glm::value_ptr(shadow_faces_[f].view_projection));
+      glUniform1f(shadow_uniforms_.bias_constant, shadow_faces_[f].bias_constant);
+      for (const Object& object : scene_.objects) {
+        const GpuMesh& mesh = meshes_.at(object.geometry.get());
+        glUniformMatrix4fv(shadow_uniforms_.model, 1, GL_FALSE, glm::value_ptr(object.model));
+        glBindVertexArray(mesh.vertex_array);
+        for (const DrawRange& range : mesh.ranges) {
+          set_shadow_material(scene_.materials[size_t(object.materials[range.slot])]);
+          glDrawElements(
+              GL_TRIANGLES, range.index_count, GL_UNSIGNED_INT,
+              reinterpret_cast<const void*>(size_t(range.first_index) * sizeof(uint32_t)));
+        }
+      }
+    }
+    // The main pass reads the maps through texture unit 5 (nothing else binds it).
+    glActiveTexture(GL_TEXTURE5);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, shadow_texture_);
+    shadow_maps_drawn_ = true;
+  }
+
+  // The alpha test's inputs only: a shadow pass writes depth, nothing is shaded.
+  void set_shadow_material(const Material& m) {
+    const ShadowUniforms& u = shadow_uniforms_;
+    bool alpha_test = m.map_d >= 0 || m.d < 1.0f || m.alpha_test;
+    glUniform1i(u.alpha_test, alpha_test);
+    if (!alpha_test) return;
+    glUniform1f(u.d, m.d);
+    glUniform1i(u.has_map_kd, m.map_kd >= 0);
+    glUniform1i(u.has_map_d, m.map_d >= 0);
+    glUniform1i(u.map_d_uses_alpha, m.map_d >= 0 && scene_.textures[size_t(m.map_d)].has_alpha);
+    const int maps[2][2] = {{0, m.map_kd}, {3, m.map_d}};
+    for (const auto& [unit, map] : maps) {
+      if (map < 0) continue;
+      glActiveTexture(GLenum(GL_TEXTURE0 + unit));
+      glBindTexture(GL_TEXTURE_2D, textures_[size_t(map)]);
+    }
+  }
 
   // Locations of the uniforms set per draw, looked up once: a GL application would not look
   // them up by name every frame, and `bench` should time llvmpipe, not string compares.
@@ -496,6 +651,9 @@ class GlScene {
     glUniform1i(uniform("u_map_ke"), 2);
     glUniform1i(uniform("u_map_d"), 3);
     glUniform1i(uniform("u_map_normal"), 4);
+    // A sampler of another type must not share unit 0 with the 2D maps, even when unused.
+    glUniform1i(uniform("u_shadow_maps"), 5);
+    glUniform1i(uniform("u_shadows"), 0);
 
     if (scene_.lights.size() > size_t(kMaxLights))
       throw InputError(
@@ -553,6 +711,20 @@ class GlScene {
   std::vector<GLuint> textures_;
   Target target_;
   DrawUniforms draw_uniforms_{};
+
+  struct ShadowPass {
+    glm::mat4 view_projection;
+    float bias_constant;
+  };
+  struct ShadowUniforms {
+    GLint model, view_projection, bias_constant, d, alpha_test, has_map_kd, has_map_d,
+        map_d_uses_alpha;
+  };
+  GLuint shadow_program_ = 0, shadow_texture_ = 0;
+  std::vector<GLuint> shadow_fbos_;  // one per face, each a layer of shadow_texture_
+  std::vector<ShadowPass> shadow_faces_;
+  bool cache_shadows_ = false, shadow_maps_drawn_ = false;
+  ShadowUniforms shadow_uniforms_{};
 };
 
 // ---- command line ----------------------------------------------------------------------------
@@ -560,7 +732,7 @@ class GlScene {
 struct Flags {
   std::string input;
   std::optional<std::string> size, filter, cull, shadows, edge_attributes;
-  std::optional<int> msaa, ssaa, anisotropy;
+  std::optional<int> msaa, ssaa, anisotropy, shadow_map_size;
   std::optional<float> exposure;
 };
 
@@ -574,7 +746,8 @@ void add_flags(CLI::App& app, Flags& f) {
   app.add_option("--filter", f.filter, "texture filter: nearest, bilinear, trilinear, anisotropic");
   app.add_option("--anisotropy", f.anisotropy, "maximum anisotropy (1..16)");
   app.add_option("--cull", f.cull, "face culling: back, front, none");
-  app.add_option("--shadows", f.shadows, "shadows: off (map and ray are not implemented yet)");
+  app.add_option("--shadows", f.shadows, "shadows: off or map (ray is facet's alone)");
+  app.add_option("--shadow-map-size", f.shadow_map_size, "shadow map texels on a side");
   app.add_option("--edge-attributes", f.edge_attributes,
                  "MSAA edge pixels: spec (barycentrics clamped to the triangle, SPEC §4; the "
                  "default of render) or gl (GL's extrapolation; the default of bench)");
@@ -629,11 +802,11 @@ Scene load_scene(const Flags& f) {
   if (int64_t(o.width) * o.ssaa > 16384 || int64_t(o.height) * o.ssaa > 16384)
     throw InputError("the render target would be over 16384 pixels on a side");
   if (o.anisotropy < 1 || o.anisotropy > 16) throw InputError("anisotropy must be in 1..16");
-  if (o.shadows != ShadowMode::kOff) {
-    // facet renders without shadows for now; the oracle follows until shadow maps exist there.
-    fmt::print(stderr, "note: shadows are not implemented in the reference; rendering without\n");
-    o.shadows = ShadowMode::kOff;
-  }
+  if (f.shadow_map_size) o.shadow_map_size = *f.shadow_map_size;
+  if (o.shadows == ShadowMode::kRay)
+    throw InputError("shadows: ray is not drawn by the reference renderer (use map or off)");
+  if (o.shadow_map_size < 16 || o.shadow_map_size > 16384)
+    throw InputError("shadow map size must be in 16..16384");
   return scene;
 }
 
@@ -719,13 +892,14 @@ std::string json_string(const std::string& text) {
 
 // SPEC §9's fair peer: static buffers and resident textures (uploaded before timing), each frame
 // timed from glFinish to glFinish, with the resolve and the sRGB encode but no readback.
-int run_bench(const Flags& f, int frames, int warmup) {
+int run_bench(const Flags& f, int frames, int warmup, bool cache_shadows) {
   if (frames < 1) throw InputError("--frames must be at least 1");
   if (warmup < 0) throw InputError("--warmup must be 0 or more");
   Scene scene = load_scene(f);
   const RenderOptions& o = scene.options();
   EglContext context;
   GlScene gl(scene.data(), o, anisotropy_supported(), clamp_to_triangle(f, false));
+  if (cache_shadows) gl.cache_shadows();
   using Clock = std::chrono::steady_clock;
   std::vector<double> times;
   for (int i = 0; i < warmup + frames; ++i) {
@@ -739,11 +913,16 @@ int run_bench(const Flags& f, int frames, int warmup) {
   }
   check_gl("the benchmark frames");
   const char* threads = std::getenv("LP_NUM_THREADS");
+  const char* filters[] = {"nearest", "bilinear", "trilinear", "anisotropic"};
+  // The features timed, so that a comparison can show both sides drew the same work.
   fmt::print(
-      "{{\"frames\":{},\"width\":{},\"height\":{},\"triangles\":{},\"lp_num_threads\":{},"
+      "{{\"frames\":{},\"width\":{},\"height\":{},\"triangles\":{},\"msaa\":{},\"ssaa\":{},"
+      "\"filter\":\"{}\",\"shadow_map_faces\":{},\"shadow_map_size\":{},\"lp_num_threads\":{},"
       "\"renderer\":{},\"mesa\":{},\"median_ms\":{:.3f},\"min_ms\":{:.3f}}}\n",
-      frames, o.width, o.height, scene.info().triangles, threads ? json_string(threads) : "null",
-      json_string(context.renderer()), json_string(context.mesa_version()), median(times),
+      frames, o.width, o.height, scene.info().triangles, o.msaa, o.ssaa, filters[int(o.filter)],
+      gl.shadow_face_count(), o.shadows == ShadowMode::kMap ? o.shadow_map_size : 0,
+      threads ? json_string(threads) : "null", json_string(context.renderer()),
+      json_string(context.mesa_version()), median(times),
       *std::min_element(times.begin(), times.end()));
   return 0;
 }
@@ -766,6 +945,9 @@ int main(int argc, char** argv) {
   add_flags(*bench, bench_flags);
   bench->add_option("--frames", frames, "frames to time")->capture_default_str();
   bench->add_option("--warmup", warmup, "frames rendered before timing")->capture_default_str();
+  bool cache_shadows = false;
+  bench->add_flag("--cache-shadows", cache_shadows,
+                  "draw the shadow maps once, not every frame (as facet bench --cache-shadows)");
 
   try {
     app.parse(argc, argv);
@@ -777,7 +959,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (render->parsed()) return run_render(render_flags, output, linear);
-    return run_bench(bench_flags, frames, warmup);
+    return run_bench(bench_flags, frames, warmup, cache_shadows);
   } catch (const facet::InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;

@@ -9,6 +9,8 @@ namespace facet::reference {
 
 // The light array size. The uniforms are plain arrays, so this bounds what one draw can light.
 constexpr int kMaxLights = 16;
+// Shadow map faces, all lights together (a point light's cube takes 6): MAX_SHADOW_FACES below.
+constexpr int kMaxShadowFaces = 48;
 
 // Each stage's source starts after a "#version 330 core" line (and, for the fragment shader, an
 // optional "#define CLAMP_TO_TRIANGLE") that reference.cpp puts in front.
@@ -167,6 +169,98 @@ float cone(float cos_outer, float cos_inner, float x) {
   return smoothstep(cos_outer, cos_inner, x);
 }
 
+// Shadow maps (SPEC §5, `shadows: map`), drawn by the depth-only passes below into one 2D array
+// texture: each light owns u_shadow_faces[i] consecutive layers from u_shadow_first[i] (6 for
+// a point light's cube, +X −X +Y −Y +Z −Z; else 1). The faces and their matrices are facet's own
+// plan (plan_shadow_map), so both renderers look through the same frusta; the depth images
+// and this lookup are GL's. Texel rows are top first (the passes flip clip y), so texel (i, j)
+// is the texel facet stores at depth[j * size + i].
+#define MAX_SHADOW_FACES 48
+uniform bool u_shadows;
+uniform int u_shadow_size;
+uniform sampler2DArray u_shadow_maps;
+uniform int u_shadow_first[MAX_LIGHTS];
+uniform mat4 u_face_view_projection[MAX_SHADOW_FACES];
+uniform vec3 u_face_forward[MAX_SHADOW_FACES];
+uniform vec3 u_face_right[MAX_SHADOW_FACES];
+uniform vec3 u_face_up[MAX_SHADOW_FACES];
+
+// p in the face's texel space (x right, y down, in texels) and its window depth there; false
+// when p is behind the face's eye or beyond its far plane (lit, as off-map taps are).
+bool shadow_project(int face, vec3 p, out vec2 texel, out float depth) {
+  vec4 c = u_face_view_projection[face] * vec4(p, 1.0);
+  texel = vec2(0.0);
+  depth = 0.0;
+  if (!(c.w > 0.0)) return false;
+  float inv_w = 1.0 / c.w;
+  float size = float(u_shadow_size);
+  texel = vec2((c.x * inv_w * 0.5 + 0.5) * size, (0.5 - c.y * inv_w * 0.5) * size);
+  depth = c.z * inv_w * 0.5 + 0.5;
+  return depth <= 1.0;
+}
+
+// One PCF tap: lit unless the texel holds something nearer the light than `depth`; a tap off
+// the map sees no occluder.
+float shadow_tap(int face, ivec2 t, float depth) {
+  if (any(lessThan(t, ivec2(0))) || any(greaterThanEqual(t, ivec2(u_shadow_size)))) return 1.0;
+  return texelFetch(u_shadow_maps, ivec3(t, face), 0).r >= depth ? 1.0 : 0.0;
+}
+
+// The cube face a direction from the light falls on: the major axis, ties to x, then y.
+int cube_face_of(vec3 d) {
+  vec3 a = abs(d);
+  if (a.x >= a.y && a.x >= a.z) return d.x >= 0.0 ? 0 : 1;
+  if (a.y >= a.z) return d.y >= 0.0 ? 2 : 3;
+  return d.z >= 0.0 ? 4 : 5;
+}
+
+// V of SPEC §5: the fraction of the 3×3 taps around p's texel (floor of its texel position)
+// that are lit. On a cube, a tap beyond the face's edge is sent as a direction from the light
+// through that texel's centre, and p is compared on whichever face the direction lands on.
+float shadow_visibility(int light, vec3 p) {
+  int first = u_shadow_first[light];
+  if (first < 0) return 1.0;
+  vec2 texel;
+  float depth;
+  if (u_light_type[light] != 0) {
+    if (!shadow_project(first, p, texel, depth)) return 1.0;
+    ivec2 centre = ivec2(floor(texel));
+    float sum = 0.0;
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di) sum += shadow_tap(first, centre + ivec2(di, dj), depth);
+    return sum / 9.0;
+  }
+  int home = first + cube_face_of(p - u_light_position[light]);
+  if (!shadow_project(home, p, texel, depth)) return 1.0;
+  ivec2 centre = ivec2(floor(texel));
+  float step = 2.0 / float(u_shadow_size);
+  float sum = 0.0;
+  for (int dj = -1; dj <= 1; ++dj) {
+    for (int di = -1; di <= 1; ++di) {
+      ivec2 t = centre + ivec2(di, dj);
+      if (all(greaterThanEqual(t, ivec2(0))) && all(lessThan(t, ivec2(u_shadow_size)))) {
+        sum += shadow_tap(home, t, depth);
+        continue;
+      }
+      float ts = (float(t.x) + 0.5) * step - 1.0, tt = (float(t.y) + 0.5) * step - 1.0;
+      vec3 tap = u_face_forward[home] + ts * u_face_right[home] - tt * u_face_up[home];
+      int face = first + cube_face_of(tap);
+      vec2 unused;
+      float face_depth;
+      if (!shadow_project(face, p, unused, face_depth)) {
+        sum += 1.0;
+        continue;
+      }
+      vec2 tap_texel;
+      float tap_depth;
+      shadow_project(face, u_light_position[light] + tap, tap_texel, tap_depth);
+      ivec2 clamped = clamp(ivec2(floor(tap_texel)), ivec2(0), ivec2(u_shadow_size - 1));
+      sum += shadow_tap(face, clamped, face_depth);
+    }
+  }
+  return sum / 9.0;
+}
+
 void main() {
   vec3 world = v_in.world;
   vec3 normal = v_in.normal;
@@ -248,6 +342,7 @@ void main() {
     }
     float n_dot_l = dot(n, l);
     if (n_dot_l <= 0.0) continue;
+    if (u_shadows) e *= shadow_visibility(i, world);
     vec3 brdf = albedo / PI;
     vec3 h = l + v;
     float h_length = length(h);
@@ -260,6 +355,51 @@ void main() {
     radiance += u_light_colour[i] * e * brdf * n_dot_l;
   }
   out_colour = vec4(radiance, 1.0);
+}
+)glsl";
+
+// Depth-only shadow passes: one face of a light's map per pass, no face culling (both sides of a
+// surface cast), the clip y flipped as in the image so that texel row 0 is the face's top row.
+constexpr const char* kShadowVertexShader = R"glsl(
+layout(location = 0) in vec3 a_position;
+layout(location = 2) in vec2 a_uv;
+uniform mat4 u_model;
+uniform mat4 u_face_view_projection;
+out vec2 v_uv;
+void main() {
+  v_uv = a_uv;
+  gl_Position = u_face_view_projection * (u_model * vec4(a_position, 1.0));
+  gl_Position.y = -gl_Position.y;
+}
+)glsl";
+
+// The slope-scaled bias of facet's shadow passes (kShadowBias* in src/shading/shadow_map.h):
+// constant + slope · max(|∂z/∂x|, |∂z/∂y|), the depth slope per texel. A plane's window depth
+// is linear in x and y, so llvmpipe's quad differences are its exact slopes. Alpha-tested
+// materials cut their shadows too (SPEC §4), with the main pass's rule.
+constexpr const char* kShadowFragmentShader = R"glsl(
+in vec2 v_uv;
+uniform float u_bias_constant;
+uniform float u_bias_slope;
+uniform float u_d;
+uniform bool u_alpha_test;
+uniform bool u_has_map_kd;
+uniform bool u_has_map_d;
+uniform bool u_map_d_uses_alpha;
+uniform sampler2D u_map_kd;
+uniform sampler2D u_map_d;
+void main() {
+  float z = gl_FragCoord.z;
+  float slope = max(abs(dFdx(z)), abs(dFdy(z)));
+  vec2 uv_dx = dFdx(v_uv), uv_dy = dFdy(v_uv);
+  if (u_alpha_test) {
+    float alpha = u_has_map_d
+                      ? (u_map_d_uses_alpha ? textureGrad(u_map_d, v_uv, uv_dx, uv_dy).a
+                                            : textureGrad(u_map_d, v_uv, uv_dx, uv_dy).r)
+                      : (u_has_map_kd ? textureGrad(u_map_kd, v_uv, uv_dx, uv_dy).a : 1.0);
+    if (alpha * u_d < 0.5) discard;
+  }
+  gl_FragDepth = z + u_bias_constant + u_bias_slope * slope;
 }
 )glsl";
 

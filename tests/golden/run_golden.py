@@ -1,0 +1,241 @@
+#!/usr/bin/env python3
+"""Golden-image tests (issue 3; issue 4's MSAA and trilinear checks): renders a scene with facet
+AND with the llvmpipe reference (tools/reference, rendered live: llvmpipe is deterministic, so
+no stored copy can go stale, and facet's own output is never the expected answer), then compares
+them with the tolerances that golden_scenes.json states for that scene.
+
+  run_golden.py --facet FACET --reference REF --out DIR [--shared DIR] [--full-size]
+                (--name NAME | --all) [--list golden_scenes.json]
+
+Kinds of test (the "kind" key):
+- "image": PSNR over RGB >= min_psnr and at most max_fraction_over of the pixels with a channel
+  off by more than 5/255 (tools/reference/compare.py).
+- "coverage": flat unlit triangles (scenes/coverage.*, see make_coverage_scene.py). Every pixel
+  that differs at all is a coverage difference; there may be at most max_fraction_differ of
+  them, and each must have a sample point (the pixel centre, or its MSAA sample positions)
+  within edge_px pixels of a triangle edge, measured in double precision before snapping.
+
+CI renders at each scene's "ci_size"; --full-size (or FACET_GOLDEN_FULL=1) renders at the scene's
+own size. The images and the diff go to DIR/NAME/; on failure their paths are printed.
+Exit codes: 0 pass, 1 fail, 77 skipped (the scene needs ../shared/assets, which is missing, and
+FACET_REQUIRE_ASSETS is not 1).
+"""
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.dont_write_bytecode = True  # leave no __pycache__ in the source tree
+sys.path.insert(0, os.path.join(HERE, "..", "..", "tools", "reference"))
+import compare  # noqa: E402  (tools/reference/compare.py)
+
+SKIP = 77
+# SPEC §4 MSAA sample positions, 1/16 pixel from the pixel centre, image space (y down).
+SAMPLES = {1: [(0, 0)], 4: [(-2, -6), (6, -2), (-6, 2), (2, 6)]}
+
+
+def run(command, log_path):
+    with open(log_path, "w") as log:
+        log.write(" ".join(command) + "\n")
+        log.flush()
+        started = time.monotonic()
+        result = subprocess.run(command, stdout=log, stderr=subprocess.STDOUT)
+        log.write(f"exit {result.returncode} after {time.monotonic() - started:.2f} s\n")
+    if result.returncode != 0:
+        with open(log_path) as log:
+            sys.stdout.write(log.read())
+    return result.returncode
+
+
+def input_path(entry, shared):
+    text = entry["input"]
+    if text == "demo":
+        return "demo"
+    text = text.replace("{shared}", shared)
+    return text if os.path.isabs(text) else os.path.join(HERE, text)
+
+
+def option(args, flag, default):
+    return args[args.index(flag) + 1] if flag in args else default
+
+
+# ---- coverage: where may two conforming rasterizers differ? -----------------------------------
+
+def look_at(eye, target, up):
+    def sub(a, b):
+        return [a[i] - b[i] for i in range(3)]
+
+    def norm(a):
+        n = math.sqrt(sum(x * x for x in a))
+        return [x / n for x in a]
+
+    def cross(a, b):
+        return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+    f = norm(sub(target, eye))
+    s = norm(cross(f, up))
+    u = cross(s, f)
+    return s, u, f
+
+
+def project_scene_edges(scene_path, width, height):
+    """The screen-space edges (x, y in pixels, y down) of every triangle of the scene's one
+    untransformed mesh, projected in double precision as SPEC §4 describes."""
+    with open(scene_path) as f:
+        scene = json.load(f)
+    camera = scene.get("camera", {})
+    eye = camera.get("position", [0, 0, 5])
+    s, u, f = look_at(eye, camera.get("look_at", [0, 0, 0]), camera.get("up", [0, 1, 0]))
+    t = math.tan(math.radians(camera.get("fov_y", 60)) / 2)
+    aspect = width / height
+    (obj_name,) = [o["mesh"] for o in scene["objects"]]
+    vertices, edges = [], []
+    with open(os.path.join(os.path.dirname(scene_path), obj_name)) as obj:
+        for line in obj:
+            parts = line.split()
+            if not parts:
+                continue
+            if parts[0] == "v":
+                p = [float(v) - eye[i] for i, v in enumerate(parts[1:4])]
+                x_eye = sum(p[i] * s[i] for i in range(3))
+                y_eye = sum(p[i] * u[i] for i in range(3))
+                depth = sum(p[i] * f[i] for i in range(3))  # distance along the view axis
+                ndc_x = x_eye / (depth * t * aspect)
+                ndc_y = y_eye / (depth * t)
+                vertices.append(((ndc_x * 0.5 + 0.5) * width, (0.5 - ndc_y * 0.5) * height))
+            elif parts[0] == "f":
+                corners = [vertices[int(p.split("/")[0]) - 1] for p in parts[1:4]]
+                edges += [(corners[k], corners[(k + 1) % 3]) for k in range(3)]
+    return edges
+
+
+def distance_to_segment(px, py, a, b):
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    length2 = dx * dx + dy * dy
+    k = 0.0 if length2 == 0 else max(0.0, min(1.0, ((px - a[0]) * dx + (py - a[1]) * dy) / length2))
+    return math.hypot(px - (a[0] + k * dx), py - (a[1] + k * dy))
+
+
+def check_coverage(entry, scene_path, width, height, samples, expected, actual):
+    (_, _, rows_a), (_, _, rows_b) = expected, actual
+    differing = [(x, y) for y in range(height) for x in range(width)
+                 if rows_a[y][x * 4:x * 4 + 3] != rows_b[y][x * 4:x * 4 + 3]]
+    edges = project_scene_edges(scene_path, width, height)
+    worst = 0.0
+    far = []
+    for x, y in differing:
+        # The nearest edge to any of the pixel's sample points.
+        near = min(distance_to_segment(x + 0.5 + sx / 16, y + 0.5 + sy / 16, a, b)
+                   for sx, sy in SAMPLES[samples] for a, b in edges)
+        worst = max(worst, near)
+        if near > entry["edge_px"]:
+            far.append((x, y, near))
+    fraction = len(differing) / (width * height)
+    result = {"pixels_differ": len(differing), "fraction_differ": fraction,
+              "farthest_edge_px": round(worst, 6), "pixels_away_from_edges": len(far)}
+    ok = fraction <= entry["max_fraction_differ"] and not far
+    for x, y, near in far[:10]:
+        print(f"  pixel ({x}, {y}) differs {near:.5f} px from the nearest edge")
+    return ok, result
+
+
+# ---- one test ---------------------------------------------------------------------------------
+
+def run_test(entry, args):
+    name = entry["name"]
+    if entry.get("assets") and not os.path.isdir(os.path.join(args.shared, "assets")):
+        if os.environ.get("FACET_REQUIRE_ASSETS") == "1":
+            print(f"{name}: FAIL: {args.shared}/assets is missing (FACET_REQUIRE_ASSETS=1)")
+            return 1
+        print(f"{name}: skipped: {args.shared}/assets is missing "
+              "(set FACET_REQUIRE_ASSETS=1 to fail instead)")
+        return SKIP
+    out = os.path.join(args.out, name)
+    os.makedirs(out, exist_ok=True)
+    scene = input_path(entry, args.shared)
+    flags = list(entry.get("args", []))
+    full = args.full_size or os.environ.get("FACET_GOLDEN_FULL") == "1"
+    if not full and "ci_size" in entry:
+        flags += ["--size", entry["ci_size"]]
+    reference_png = os.path.join(out, "reference.png")
+    facet_png = os.path.join(out, "facet.png")
+    diff_png = os.path.join(out, "diff.png")
+    for stale in (reference_png, facet_png, diff_png):
+        if os.path.exists(stale):
+            os.remove(stale)
+
+    started = time.monotonic()
+    if run([args.reference, "render", scene, "-o", reference_png] + flags,
+           os.path.join(out, "reference.log")):
+        print(f"{name}: FAIL: the reference renderer failed")
+        return 1
+    with open(os.path.join(out, "reference.log")) as log:
+        if "GL_RENDERER: llvmpipe" not in log.read():
+            print(f"{name}: FAIL: the reference did not run on llvmpipe")
+            return 1
+    reference_s = time.monotonic() - started
+    started = time.monotonic()
+    if run([args.facet, "render", scene, "-o", facet_png] + flags, os.path.join(out, "facet.log")):
+        print(f"{name}: FAIL: facet failed")
+        return 1
+    facet_s = time.monotonic() - started
+
+    expected, actual = compare.read_png(reference_png), compare.read_png(facet_png)
+    result, diff_rows = compare.compare(expected, actual, 5)
+    width, height = expected[0], expected[1]
+    psnr = math.inf if result["psnr_db"] == "inf" else result["psnr_db"]
+    kind = entry.get("kind", "image")
+    if kind == "coverage":
+        samples = int(option(flags, "--msaa", "1"))
+        ok, extra = check_coverage(entry, scene, width, height, samples, expected, actual)
+        result.update(extra)
+        tolerance = (f"<= {entry['max_fraction_differ']:.3%} pixels differing, each within "
+                     f"{entry['edge_px']:.5f} px of an edge")
+    else:
+        ok = psnr >= entry["min_psnr"] and result["fraction_over"] <= entry["max_fraction_over"]
+        tolerance = (f"PSNR >= {entry['min_psnr']} dB, <= {entry['max_fraction_over']:.2%} "
+                     "pixels off by > 5/255")
+    compare.write_png(diff_png, width, height, diff_rows)
+    result.update({"name": name, "size": f"{width}x{height}", "pass": ok,
+                   "reference_s": round(reference_s, 2), "facet_s": round(facet_s, 2)})
+    with open(os.path.join(out, "result.json"), "w") as f:
+        json.dump(result, f)
+    print(json.dumps(result))
+    if not ok:
+        print(f"{name}: FAIL ({tolerance})\n  reference: {reference_png}\n  facet:     {facet_png}"
+              f"\n  diff:      {diff_png} (|a-b| x8; red: off by more than 5/255)")
+        return 1
+    print(f"{name}: pass ({tolerance})")
+    return 0
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--facet", required=True, help="facet executable")
+    parser.add_argument("--reference", required=True, help="facet_reference executable")
+    parser.add_argument("--out", required=True, help="folder for the images, one per test")
+    parser.add_argument("--shared", default=os.path.normpath(os.path.join(HERE, "../../../shared")))
+    parser.add_argument("--list", default=os.path.join(HERE, "golden_scenes.json"))
+    parser.add_argument("--full-size", action="store_true", help="each scene's own image size")
+    which = parser.add_mutually_exclusive_group(required=True)
+    which.add_argument("--name", help="the test to run")
+    which.add_argument("--all", action="store_true", help="every test, one after another")
+    args = parser.parse_args()
+    with open(args.list) as f:
+        entries = json.load(f)["tests"]
+    if args.all:
+        codes = [run_test(entry, args) for entry in entries]
+        return 1 if 1 in codes else 0
+    chosen = [entry for entry in entries if entry["name"] == args.name]
+    if not chosen:
+        print(f"error: no golden test named {args.name!r} in {args.list}")
+        return 2
+    return run_test(chosen[0], args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
