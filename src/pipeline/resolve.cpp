@@ -46,12 +46,12 @@ class SrgbEncoder {
 
 }  // namespace
 
-void prepare_framebuffer(int width, int height, Framebuffer& out) {
+void prepare_framebuffer(int width, int height, bool keep_linear, Framebuffer& out) {
   out.width = width;
   out.height = height;
   out.rgba8.resize(size_t(width) * height * 4);
   out.depth.resize(size_t(width) * height);
-  out.linear.resize(size_t(width) * height * 3);
+  out.linear.resize(keep_linear ? size_t(width) * height * 3 : 0);
 }
 
 void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& visibility,
@@ -74,9 +74,11 @@ void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& v
       }
       glm::vec3 colour = sum * weight;
       size_t o = size_t(y) * width + x;
-      out.linear[o * 3 + 0] = colour.r;
-      out.linear[o * 3 + 1] = colour.g;
-      out.linear[o * 3 + 2] = colour.b;
+      if (!out.linear.empty()) {
+        out.linear[o * 3 + 0] = colour.r;
+        out.linear[o * 3 + 1] = colour.g;
+        out.linear[o * 3 + 2] = colour.b;
+      }
       out.rgba8[o * 4 + 0] = srgb.encode(colour.r * exposure);
       out.rgba8[o * 4 + 1] = srgb.encode(colour.g * exposure);
       out.rgba8[o * 4 + 2] = srgb.encode(colour.b * exposure);

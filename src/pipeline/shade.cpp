@@ -51,6 +51,11 @@ void run_shade_tile(int tile, const TileBins& bins, const ShadeInputs& in,
   const int x0 = (tile % bins.tiles_x) * kTileSize, y0 = (tile / bins.tiles_x) * kTileSize;
   const int x1 = std::min(x0 + kTileSize, vis.width), y1 = std::min(y0 + kTileSize, vis.height);
   const int samples = vis.samples;
+  if (bins.triangles[tile].empty()) {  // nothing drawn here: background only
+    for (int y = y0; y < y1; ++y)
+      std::fill_n(&linear[size_t(y) * vis.width + x0], x1 - x0, in.background);
+    return;
+  }
   for (int y = y0; y < y1; ++y) {
     for (int x = x0; x < x1; ++x) {
       const uint32_t* ids = &vis.triangle[(size_t(y) * vis.width + x) * samples];

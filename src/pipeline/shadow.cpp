@@ -45,8 +45,17 @@ void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int t
       // Draw straight into the face's own storage (kept from the last frame): no copy.
       work.visibility.depth.swap(face.depth);
       work.visibility.depth.resize(size_t(size) * size);
-      parallel_for(work.bins.tiles_x * work.bins.tiles_y, threads, [&](int tile) {
-        run_raster_tile(tile, work.bins, work.triangles, alpha, work.visibility);
+      // Only tiles that some triangle touches are cleared and drawn (ShadowFace::tile_drawn).
+      static_assert(kShadowTile == kTileSize);
+      face.tiles_x = work.bins.tiles_x;
+      face.tile_drawn.resize(work.bins.triangles.size());
+      work.drawn_tiles.clear();
+      for (size_t tile = 0; tile < work.bins.triangles.size(); ++tile) {
+        face.tile_drawn[tile] = !work.bins.triangles[tile].empty();
+        if (face.tile_drawn[tile]) work.drawn_tiles.push_back(int(tile));
+      }
+      parallel_for(int(work.drawn_tiles.size()), threads, [&](int i) {
+        run_raster_tile(work.drawn_tiles[i], work.bins, work.triangles, alpha, work.visibility);
       });
       face.depth.swap(work.visibility.depth);
     }

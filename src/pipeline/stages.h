@@ -93,6 +93,7 @@ struct ShadowWork {
   std::vector<TriangleAttributes> attributes;
   TileBins bins;
   VisibilityBuffer visibility;
+  std::vector<int> drawn_tiles;
 };
 void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int threads,
                      ShadowWork& work, ShadowMapSet& maps);
@@ -113,7 +114,7 @@ ShadowMapKey shadow_map_key(const SceneData& scene, const RenderOptions& options
 // resolve.cpp: averages ssaa×ssaa blocks, applies exposure and sRGB, and writes the nearest
 // covered depth per output pixel, for output rows [row_begin, row_end) of a framebuffer that
 // prepare_framebuffer sized.
-void prepare_framebuffer(int width, int height, Framebuffer& out);
+void prepare_framebuffer(int width, int height, bool keep_linear, Framebuffer& out);
 void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& visibility,
                  int ssaa, float exposure, int row_begin, int row_end, Framebuffer& out);
 

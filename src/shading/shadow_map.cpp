@@ -38,6 +38,7 @@ bool project(const ShadowFace& face, int size, glm::vec3 p, float& x, float& y, 
 // no occluder.
 float lit(const ShadowFace& face, int size, int i, int j, float depth) {
   if (i < 0 || j < 0 || i >= size || j >= size) return 1.0f;
+  if (!face.tile_drawn[size_t(j / kShadowTile) * face.tiles_x + i / kShadowTile]) return 1.0f;
   return face.depth[size_t(j) * size + i] >= depth ? 1.0f : 0.0f;
 }
 

@@ -25,7 +25,12 @@ struct ShadowFace {
   glm::mat4 view_projection{1.0f};
   glm::vec3 forward{0.0f}, right{0.0f}, up{0.0f};  // cube faces: the face's axes, for taps
   std::vector<float> depth;  // size × size window depths, rows top first, 1 = nothing
+  // One flag per kShadowTile × kShadowTile tile: whether anything was drawn there. Tiles no
+  // triangle touches are neither cleared nor drawn, and read as "nothing" (depth 1).
+  std::vector<uint8_t> tile_drawn;
+  int tiles_x = 0;
 };
+constexpr int kShadowTile = 64;  // = the raster's tile size (pipeline/frame_data.h kTileSize)
 
 struct ShadowMap {
   LightType type = LightType::kPoint;

@@ -24,6 +24,7 @@ std::vector<float> render_floor(const std::string& filter, int ssaa) {
   LoadOptions options;
   options.limits.max_samples_per_pixel = 32 * 32;
   Scene scene = Scene::load(dir + "/scene.json", options);
+  scene.options().keep_linear = true;
   Renderer renderer;
   Framebuffer frame;
   renderer.render(scene, frame);

@@ -35,7 +35,7 @@ TEST(Resolve, SrgbEncodingIsCorrectlyRounded) {
   std::vector<glm::vec3> linear(values.size());
   for (size_t i = 0; i < values.size(); ++i) linear[i] = glm::vec3(values[i]);
   Framebuffer out;
-  prepare_framebuffer(width, height, out);
+  prepare_framebuffer(width, height, false, out);
   run_resolve(linear, visibility, 1, 1.0f, 0, height, out);
 
   int wrong = 0;
