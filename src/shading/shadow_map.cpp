@@ -62,6 +62,7 @@ ShadowMap plan_shadow_map(const Light& light, int size, glm::vec3 lo, glm::vec3 
     // An orthographic box around the scene's bounding sphere, looking along the light.
     glm::vec3 d = light.direction;
     glm::mat4 proj = glm::ortho(-radius, radius, -radius, radius, radius, 3.0f * radius);
+    map.texel_size = 2.0f * radius / float(size);
     map.faces.push_back(face_looking(centre - d * (2.0f * radius), d, up_for(d), proj));
     return map;
   }
@@ -72,14 +73,33 @@ ShadowMap plan_shadow_map(const Light& light, int size, glm::vec3 lo, glm::vec3 
     float half_angle = std::min(std::acos(std::clamp(light.cos_outer, -1.0f, 1.0f)) * 1.05f + 0.01f,
                                 glm::radians(85.0f));
     glm::mat4 proj = glm::perspective(2.0f * half_angle, 1.0f, near_plane, far_plane);
+    map.texel_size = 2.0f * std::tan(half_angle) / float(size);
     map.faces.push_back(face_looking(light.position, light.direction, up_for(light.direction), proj));
     return map;
   }
   glm::mat4 proj = glm::perspective(glm::radians(90.0f), 1.0f, near_plane, far_plane);
+  map.texel_size = 2.0f / float(size);  // tan 45° = 1
   const glm::vec3 forwards[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
   const glm::vec3 ups[6] = {{0, -1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}, {0, -1, 0}, {0, -1, 0}};
   for (int f = 0; f < 6; ++f) map.faces.push_back(face_looking(light.position, forwards[f], ups[f], proj));
   return map;
+}
+
+glm::vec3 shadow_lookup_point(const ShadowMap& map, glm::vec3 p, glm::vec3 n) {
+  glm::vec3 l;
+  float texel = map.texel_size;
+  if (map.type == LightType::kDirectional) {
+    l = -map.faces[0].forward;
+  } else {
+    glm::vec3 d = map.light_position - p;
+    float distance = glm::length(d);
+    if (!(distance > 0.0f)) return p;
+    l = d / distance;
+    texel *= distance;
+  }
+  float cos_angle = std::clamp(glm::dot(n, l), -1.0f, 1.0f);
+  float sin_angle = std::sqrt(1.0f - cos_angle * cos_angle);
+  return p + n * (kShadowNormalOffset * texel * sin_angle);
 }
 
 float shadow_visibility(const ShadowMap& map, glm::vec3 p) {

@@ -36,6 +36,9 @@ struct ShadowMap {
   LightType type = LightType::kPoint;
   int size = 0;
   glm::vec3 light_position{0.0f};
+  // The world size of one texel: for a directional light's orthographic map, in metres; for
+  // perspective maps, per metre of distance from the light.
+  float texel_size = 0.0f;
   std::vector<ShadowFace> faces;  // 6 for a point light (+X −X +Y −Y +Z −Z), else 1
 };
 
@@ -54,12 +57,20 @@ constexpr float kShadowBiasConstantOrthographic = 2e-4f;
 // depth is not nearer the light than p.
 float shadow_visibility(const ShadowMap& map, glm::vec3 p);
 
+// Where a surface point with unit normal n is looked up: moved along n by kShadowNormalOffset
+// texels (half a texel) scaled by sin(angle between n and l). Slope-scaled depth bias alone leaves speckled acne
+// on curved surfaces near the terminator, where one texel spans a large depth range; moving the
+// point off the surface by a texel's width, most where the light grazes, removes it without
+// detaching contact shadows.
+constexpr float kShadowNormalOffset = 0.5f;
+glm::vec3 shadow_lookup_point(const ShadowMap& map, glm::vec3 p, glm::vec3 n);
+
 // One map per light of the scene, as a ShadowSource.
 class ShadowMapSet : public ShadowSource {
  public:
   std::vector<ShadowMap> maps;
-  float visibility(size_t light, glm::vec3 p, glm::vec3) const override {
-    return shadow_visibility(maps[light], p);
+  float visibility(size_t light, glm::vec3 p, glm::vec3 n) const override {
+    return shadow_visibility(maps[light], shadow_lookup_point(maps[light], p, n));
   }
 };
 

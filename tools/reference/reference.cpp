@@ -344,11 +344,13 @@ class GlScene {
     glm::vec3 lo, hi;
     scene_.world_bounds(lo, hi);
     std::vector<GLint> first;
+    std::vector<GLfloat> texel_sizes;
     std::vector<glm::mat4> matrices;
     std::vector<glm::vec3> forwards, rights, ups;
     for (const Light& light : scene_.lights) {
       ShadowMap plan = plan_shadow_map(light, size, lo, hi);
       first.push_back(GLint(matrices.size()));
+      texel_sizes.push_back(plan.texel_size);
       for (const ShadowFace& face : plan.faces) {
         matrices.push_back(face.view_projection);
         forwards.push_back(face.forward);
@@ -408,7 +410,10 @@ class GlScene {
 
     glUseProgram(surface_program_);
     first.resize(size_t(kMaxLights), -1);
+    texel_sizes.resize(size_t(kMaxLights), 0.0f);
     glUniform1i(uniform("u_shadows"), 1);
+    glUniform1fv(uniform("u_shadow_texel"), kMaxLights, texel_sizes.data());
+    glUniform1f(uniform("u_shadow_normal_offset"), kShadowNormalOffset);
     glUniform1i(uniform("u_shadow_size"), size);
     glUniform1iv(uniform("u_shadow_first"), kMaxLights, first.data());
     glUniformMatrix4fv(uniform("u_face_view_projection"), faces, GL_FALSE,

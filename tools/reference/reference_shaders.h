@@ -180,6 +180,11 @@ uniform bool u_shadows;
 uniform int u_shadow_size;
 uniform sampler2DArray u_shadow_maps;
 uniform int u_shadow_first[MAX_LIGHTS];
+// facet's normal offset (shadow_lookup_point): the looked-up point moves along n by
+// u_shadow_normal_offset texels × sin(n, l); a texel is u_shadow_texel[i] metres for a
+// directional light, u_shadow_texel[i] × distance for the others.
+uniform float u_shadow_texel[MAX_LIGHTS];
+uniform float u_shadow_normal_offset;
 uniform mat4 u_face_view_projection[MAX_SHADOW_FACES];
 uniform vec3 u_face_forward[MAX_SHADOW_FACES];
 uniform vec3 u_face_right[MAX_SHADOW_FACES];
@@ -342,7 +347,12 @@ void main() {
     }
     float n_dot_l = dot(n, l);
     if (n_dot_l <= 0.0) continue;
-    if (u_shadows) e *= shadow_visibility(i, world);
+    if (u_shadows) {
+      float texel = u_shadow_texel[i];
+      if (u_light_type[i] != 2) texel *= length(u_light_position[i] - world);
+      float sin_angle = sqrt(max(0.0, 1.0 - n_dot_l * n_dot_l));
+      e *= shadow_visibility(i, world + n * (u_shadow_normal_offset * texel * sin_angle));
+    }
     vec3 brdf = albedo / PI;
     vec3 h = l + v;
     float h_length = length(h);
