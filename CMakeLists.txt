@@ -12,24 +12,47 @@ endif()
 # SPEC §4: the transforms and setup that feed snapping must round identically everywhere.
 add_compile_options(-Wall -Wextra -ffp-contract=off)
 
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
-find_package(fmt REQUIRED)
-find_package(nlohmann_json 3.11 REQUIRED)
-find_package(glm REQUIRED)
+# libFuzzer targets (fuzz/, issue 7): clang only, in a build folder of their own (fuzz/run.sh).
+# Everything is then built with ASan + UBSan and libFuzzer's coverage instrumentation.
+option(FACET_FUZZ "build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(FACET_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(WIN32)
+  # The MinGW-w64 cross build (cmake/mingw-w64.cmake): header-only libraries only, libspng
+  # replaced by stb (src/io/png_win32.cpp). See cmake/windows-deps.cmake.
+  include(cmake/windows-deps.cmake)
+else()
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
+  find_package(fmt REQUIRED)
+  find_package(nlohmann_json 3.11 REQUIRED)
+  find_package(glm REQUIRED)
+  set(FACET_PNG_LIBRARY PkgConfig::SPNG)
+  set(FACET_STB_INCLUDE /usr/include/stb)
+endif()
 find_package(Threads REQUIRED)
 
 # One library per layer of SPEC §6, so each can be built and tested on its own.
 function(facet_layer name dir)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${dir}/*.cpp)
+  # *_win32.cpp files belong to the Windows build only, where io/png_win32.cpp replaces io/png.cpp.
+  if(WIN32)
+    list(FILTER sources EXCLUDE REGEX "/io/png\\.cpp$")
+  else()
+    list(FILTER sources EXCLUDE REGEX "_win32\\.cpp$")
+  endif()
   add_library(${name} STATIC ${sources})
   target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/include)
   target_link_libraries(${name} PUBLIC glm::glm fmt::fmt ${ARGN})
 endfunction()
 
 facet_layer(facet_core core)
-facet_layer(facet_io io facet_core PkgConfig::SPNG)
-target_include_directories(facet_io PRIVATE /usr/include/stb)
+facet_layer(facet_io io facet_core ${FACET_PNG_LIBRARY})
+target_include_directories(facet_io PRIVATE ${FACET_STB_INCLUDE})
 facet_layer(facet_scene scene facet_io nlohmann_json::nlohmann_json)
 facet_layer(facet_shading shading facet_scene)
 # Exact `ray` shadows (SPEC §5) trace against an Embree BVH; without Embree they are refused.
@@ -38,7 +61,11 @@ if(embree_FOUND)
   target_link_libraries(facet_shading PRIVATE embree)
 endif()
 target_compile_definitions(facet_shading PUBLIC FACET_HAVE_EMBREE=$<BOOL:${embree_FOUND}>)
-facet_layer(facet_pipeline pipeline facet_shading)
+# SIMD kernels are written once with Google Highway and dispatched at run time (SPEC §7).
+if(NOT WIN32)  # the Windows build defines hwy::hwy header-only (cmake/windows-deps.cmake)
+  find_package(hwy REQUIRED)
+endif()
+facet_layer(facet_pipeline pipeline facet_shading hwy::hwy)
 
 # The public API (include/facet/) over the layers.
 file(GLOB api_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/api/*.cpp)
@@ -48,13 +75,58 @@ target_link_libraries(facet PRIVATE facet_pipeline Threads::Threads)
 target_compile_definitions(facet PRIVATE FACET_VERSION="${PROJECT_VERSION}"
                                          FACET_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 
+# The viewer (SPEC §8, include/facet/viewer.h): SDL2 where it is found, the native GDI window on
+# Windows; without either, `facet view` says so and exits 2. All platform code is in the
+# presenter files; the rest of src/present/ is portable.
+if(WIN32)
+  set(SDL2_FOUND FALSE)  # Debian packages no Windows SDL2
+else()
+  find_package(SDL2 CONFIG QUIET)
+endif()
+if(SDL2_FOUND OR WIN32)
+  set(present_sources src/present/camera_controller.cpp src/present/text_overlay.cpp
+                      src/present/wireframe.cpp src/present/viewer.cpp)
+  if(SDL2_FOUND)
+    list(APPEND present_sources src/present/sdl_presenter.cpp)
+  endif()
+  if(WIN32)
+    list(APPEND present_sources src/present/gdi_presenter.cpp)
+  endif()
+  add_library(facet_present STATIC ${present_sources})
+  target_include_directories(facet_present PUBLIC ${CMAKE_SOURCE_DIR}/include
+                             PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  target_include_directories(facet_present SYSTEM PRIVATE ${FACET_STB_INCLUDE})  # stb_easy_font
+  target_link_libraries(facet_present PUBLIC facet PRIVATE facet_pipeline Threads::Threads)
+  target_compile_definitions(facet_present PRIVATE FACET_HAVE_SDL2=$<BOOL:${SDL2_FOUND}>
+                                                   FACET_HAVE_GDI=$<BOOL:${WIN32}>)
+  if(SDL2_FOUND)
+    target_link_libraries(facet_present PRIVATE SDL2::SDL2)
+  endif()
+  if(WIN32)
+    target_link_libraries(facet_present PRIVATE gdi32 user32)
+  endif()
+  set(FACET_VIEWER ON)
+else()
+  set(FACET_VIEWER OFF)
+  message(STATUS "facet view: no SDL2 found (libsdl2-dev), the viewer is left out")
+endif()
+
 add_executable(facet_cli app/main.cpp)
 set_target_properties(facet_cli PROPERTIES OUTPUT_NAME facet)
 target_link_libraries(facet_cli PRIVATE facet fmt::fmt)
+if(WIN32)
+  target_link_libraries(facet_cli PRIVATE facet_host_headers)  # CLI11
+endif()
 target_compile_definitions(facet_cli PRIVATE FACET_VERSION="${PROJECT_VERSION}")
+if(FACET_VIEWER)
+  target_link_libraries(facet_cli PRIVATE facet_present)
+  target_compile_definitions(facet_cli PRIVATE FACET_HAVE_VIEWER=1)
+endif()
 
 add_executable(example_minimal examples/minimal.cpp)
 target_link_libraries(example_minimal PRIVATE facet)
+
+add_subdirectory(fuzz)
 
 # The llvmpipe reference renderer (issue 3), on by default where EGL and OpenGL are found.
 find_package(OpenGL QUIET COMPONENTS OpenGL EGL)
@@ -67,6 +139,12 @@ option(FACET_REFERENCE "build tools/reference (OpenGL on Mesa llvmpipe, via EGL)
        ${facet_reference_default})
 if(FACET_REFERENCE)
   add_subdirectory(tools/reference)
+endif()
+
+# Microbenchmarks (issue 5): bench/micro.cpp with Google Benchmark, where it is installed.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_subdirectory(bench)
 endif()
 
 include(CTest)

@@ -8,6 +8,7 @@
 #include <fmt/core.h>
 #include <optional>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "facet/facet.h"
@@ -68,6 +69,11 @@ void add_render_flags(CLI::App& app, RenderFlags& f) {
   app.add_option("--max-samples", f.limits.max_samples_per_pixel,
                  "limit: samples per pixel (msaa × ssaa²)")
       ->capture_default_str();
+  app.add_option("--max-memory", f.limits.max_frame_bytes,
+                 "limit: bytes of frame memory (sample buffers, outputs, shadow maps)")
+      ->capture_default_str();
+  app.add_option("--sandbox", f.limits.sandbox,
+                 "read files (scene, models, MTL, textures) only from inside this folder");
 }
 
 facet::Vec3 parse_vec3(const std::string& text, const char* flag) {
@@ -90,6 +96,9 @@ Enum parse_choice(const std::string& text, const char* flag,
 }
 
 facet::Scene load_scene(const RenderFlags& f) {
+  std::error_code ec;
+  if (!f.limits.sandbox.empty() && !std::filesystem::is_directory(f.limits.sandbox, ec))
+    throw facet::InputError(f.limits.sandbox, 0, "--sandbox: not a folder");
   facet::LoadOptions load;
   load.limits = f.limits;
   load.strict = f.strict;
@@ -175,6 +184,7 @@ int run_render(const RenderFlags& f, const std::string& output, const std::strin
   if (!depth.empty()) facet::check_output_path(depth, {".npy", ".pfm"});
   if (!linear.empty()) facet::check_output_path(linear, {".npy", ".pfm"});
   facet::Scene scene = load_scene(f);
+  scene.options().keep_linear = !linear.empty();
   facet::Renderer renderer;
   facet::Framebuffer frame;
   facet::FrameStats frame_stats = renderer.render(scene, frame);
@@ -192,10 +202,11 @@ double median(std::vector<double> values) {
   return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
-int run_bench(const RenderFlags& f, int frames, int warmup) {
+int run_bench(const RenderFlags& f, int frames, int warmup, bool seed_method) {
   if (frames < 1) throw facet::InputError("--frames must be at least 1");
   if (warmup < 0) throw facet::InputError("--warmup must be 0 or more");
   facet::Scene scene = load_scene(f);
+  scene.options().seed_method = seed_method;
   facet::Renderer renderer;
   facet::Framebuffer frame;
   for (int i = 0; i < warmup; ++i) renderer.render(scene, frame);
@@ -311,6 +322,9 @@ int main(int argc, char** argv) {
   add_render_flags(*bench, bench_flags);
   bench->add_option("--frames", frames, "frames to time")->capture_default_str();
   bench->add_option("--warmup", warmup, "frames rendered before timing")->capture_default_str();
+  bool seed_method = false;
+  bench->add_flag("--seed-method", seed_method,
+                  "baseline: test every pixel against every triangle, as the seed renderer did");
 
   CLI::App* info = app.add_subcommand("info", "describe INPUT: counts, textures, bounds, warnings");
   add_render_flags(*info, info_flags);
@@ -328,13 +342,14 @@ int main(int argc, char** argv) {
 
   try {
     if (show_version) {
-      fmt::print("facet {} ({} build)\nSIMD: scalar (no SIMD targets compiled in yet)\n"
+      fmt::print("facet {} ({} build)\nSIMD: {} in use; compiled in: {}\n"
                  "CUDA backend: not compiled in\n",
-                 facet::version(), facet::build_type());
+                 facet::version(), facet::build_type(), facet::simd_target(),
+                 facet::simd_targets_compiled());
       return 0;
     }
     if (render->parsed()) return run_render(render_flags, output, depth, linear, stats);
-    if (bench->parsed()) return run_bench(bench_flags, frames, warmup);
+    if (bench->parsed()) return run_bench(bench_flags, frames, warmup, seed_method);
     if (view_app->parsed()) return run_view(view_flags, view);
     if (info->parsed()) return run_info(info_flags);
     fmt::print(stderr, "{}", app.help());

@@ -1,12 +1,18 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages facet builds and tests with (SPEC §7), only those missing.
+# Installs the Debian 12 packages facet builds and tests with (SPEC §7), and any named as
+# arguments, only those missing.
 # Needs root (or sudo) the first time; does nothing when everything is there.
 set -euo pipefail
 packages=(cmake ninja-build g++ pkg-config libglm-dev nlohmann-json3-dev libcli11-dev libfmt-dev
-          libspng-dev libstb-dev zlib1g-dev libgtest-dev libembree-dev
+          libspng-dev libstb-dev zlib1g-dev libgtest-dev libembree-dev libhwy-dev
+          # facet view's SDL2 window (the viewer is left out without it)
+          libsdl2-dev
+          # tests/golden and tools/reference/compare.py (standard library only)
+          python3
           # tools/reference: EGL/GL headers and glvnd loaders, Mesa's EGL and llvmpipe (which
           # --no-install-recommends would otherwise leave out)
           libegl-dev libopengl-dev libgl-dev libegl1 libegl-mesa0 libgl1-mesa-dri)
+packages+=("$@")  # extra packages a caller needs (fuzz/run.sh: clang)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -21,3 +21,38 @@ facet_tests(test_scene scene facet_scene)
 facet_tests(test_pipeline pipeline facet_pipeline facet)
 facet_tests(test_cli cli facet nlohmann_json::nlohmann_json)
 add_dependencies(test_cli facet_cli)
+# The fuzz targets' kept inputs (fuzz/corpus, fuzz/regressions) through their entry points.
+facet_tests(test_fuzz fuzz facet_fuzz_entries)
+target_compile_definitions(test_fuzz PRIVATE FACET_FUZZ_DIR="${CMAKE_SOURCE_DIR}/fuzz")
+
+# Golden images against the llvmpipe reference, where it is built (tools/reference).
+if(TARGET facet_reference)
+  add_subdirectory(golden)
+endif()
+
+# The viewer (issue 6). test_present: its platform-independent parts, no window needed. The
+# window tests drive `facet view` under a private Xvfb with xdotool and capture it with
+# ImageMagick's import; viewer_wine runs the cross-built facet.exe (preset "windows") under
+# Wine. Each skips (77) where a tool or facet.exe is missing, unless FACET_REQUIRE_WINDOW_TESTS=1
+# (.ci/run), when it fails instead.
+if(FACET_VIEWER)
+  facet_tests(test_present present facet_present facet_pipeline)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  set(FACET_WINDOWS_EXE ${CMAKE_SOURCE_DIR}/build/windows/facet.exe
+      CACHE FILEPATH "facet.exe of the Windows build, for the viewer_wine test")
+  set(viewer_dir ${CMAKE_CURRENT_SOURCE_DIR}/viewer)
+  add_test(NAME viewer_usage COMMAND Python3::Interpreter ${viewer_dir}/test_view_usage.py
+                                     $<TARGET_FILE:facet_cli>)
+  add_test(NAME viewer_keys COMMAND Python3::Interpreter ${viewer_dir}/test_view_keys.py
+                                    $<TARGET_FILE:facet_cli> ${CMAKE_CURRENT_BINARY_DIR}/viewer_keys)
+  add_test(NAME viewer_matches_render
+           COMMAND Python3::Interpreter ${viewer_dir}/test_view_matches_render.py
+                   $<TARGET_FILE:facet_cli> ${CMAKE_CURRENT_BINARY_DIR}/viewer_matches_render)
+  add_test(NAME viewer_wine COMMAND Python3::Interpreter ${viewer_dir}/test_view_wine.py
+                                    $<TARGET_FILE:facet_cli> ${FACET_WINDOWS_EXE}
+                                    ${CMAKE_CURRENT_BINARY_DIR}/viewer_wine)
+  # The window tests time key presses: keep other tests' load off them.
+  set_tests_properties(viewer_keys viewer_matches_render viewer_wine PROPERTIES
+                       SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 600)
+  add_dependencies(test_present facet_cli)
+endif()

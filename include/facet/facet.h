@@ -24,6 +24,13 @@ class InputError : public std::runtime_error {
   InputError(const std::string& file, int line, const std::string& message);
 };
 
+// Input over one of the Limits below, or a read outside Limits::sandbox. Always an error (exit 2),
+// even where a merely broken file is only a warning (a texture): the limits guard the machine.
+class LimitError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 // The camera of SPEC §3: OpenGL perspective, right-handed, looking down its -Z.
 struct Camera {
   Vec3 position{0, 0, 5};
@@ -55,17 +62,27 @@ struct RenderOptions {
   CullMode cull = CullMode::kBack;
   int threads = 0;  // 0 = all cores
   float exposure = 1;
+  bool keep_linear = false;  // also fill Framebuffer::linear (costs 12 bytes per pixel per frame)
+  // Benchmarks only: rasterize the way the seed renderer did, testing every pixel against every
+  // triangle (no bounding boxes, no tiles' bins), to measure what facet's pipeline saves.
+  bool seed_method = false;
 };
 
-// Input limits of SPEC §2; a file over any of them is an InputError, found before the large
+// Input limits of SPEC §2; a file over any of them is a LimitError, found before the large
 // allocation it would need.
 struct Limits {
   uint64_t max_file_bytes = 2ull << 30;
   uint64_t max_triangles = 8'000'000;
   int max_texture_dimension = 16384;
-  uint64_t max_texture_bytes_total = 4ull << 30;
+  uint64_t max_texture_bytes_total = 4ull << 30;  // as stored: linear float RGBA with mips
   int max_output_dimension = 16384;
   int max_samples_per_pixel = 64;
+  // Estimated working memory of one frame: sample buffers (image × ssaa² × msaa), the output
+  // buffers and every shadow map. The default fits SPEC's largest image (16384², msaa 1).
+  uint64_t max_frame_bytes = 16ull << 30;
+  // When not empty, every file read (scene, models, MTL, textures) must resolve, symlinks and
+  // ".." followed, to a path inside this folder; anything else is a LimitError naming the path.
+  std::string sandbox;
 };
 
 struct LoadOptions {
@@ -125,7 +142,8 @@ struct Framebuffer {
   int height = 0;
   std::vector<uint8_t> rgba8;  // sRGB, alpha 255: width*height*4
   std::vector<float> depth;    // window depth of the nearest covered sample, 1 where none
-  std::vector<float> linear;   // linear RGB before exposure and clamp: width*height*3
+  std::vector<float> linear;   // linear RGB before exposure and clamp: width*height*3, filled
+                               // only with RenderOptions::keep_linear (else empty)
 };
 
 // Milliseconds spent in each stage of SPEC §6 for one frame, and triangle counts.
@@ -161,5 +179,9 @@ class Renderer {
 // "0.1.0", and the build type ("Release", "Debug").
 const char* version();
 const char* build_type();
+// The SIMD target the kernels dispatch to on this CPU ("AVX3", "AVX2", "SSE4", …) and every target
+// compiled in, space-separated.
+const char* simd_target();
+const char* simd_targets_compiled();
 
 }  // namespace facet

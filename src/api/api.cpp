@@ -2,6 +2,7 @@
 #include <filesystem>
 
 #include "facet/facet.h"
+#include "pipeline/depth_span.h"
 #include "pipeline/frame.h"
 #include "scene/scene_loader.h"
 
@@ -56,6 +57,8 @@ FrameStats Renderer::render(const Scene& scene, Framebuffer& out) {
 }
 
 const char* version() { return FACET_VERSION; }
+const char* simd_target() { return simd_target_name(); }
+const char* simd_targets_compiled() { return simd_compiled_targets(); }
 const char* build_type() { return FACET_BUILD_TYPE; }
 
 }  // namespace facet

@@ -22,6 +22,7 @@
 #include <process.h>
 #else
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #endif
 
@@ -122,51 +123,152 @@ std::vector<uint8_t> encode_pfm(int width, int height, int channels, const float
   return out;
 }
 
-}  // namespace
-
-std::vector<uint8_t> read_file(const std::string& path, uint64_t max_bytes) {
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (!ec && std::filesystem::is_directory(status)) {
-    throw InputError(path, 0, "cannot open (it is a folder)");
+// A file opened for reading, known to be a regular file. POSIX opens it without blocking (a FIFO
+// would otherwise wait for a writer) and asks the open descriptor what it is, so nothing can
+// swap a device in between the check and the read.
+class RegularFile {
+ public:
+  RegularFile(const std::string& open_path, const std::string& name) : name_(name) {
+#ifdef _WIN32
+    std::error_code ec;
+    const auto status = std::filesystem::status(open_path, ec);
+    if (!ec && std::filesystem::is_directory(status)) fail("cannot open (it is a folder)");
+    if (!ec && !std::filesystem::is_regular_file(status)) fail("cannot open (not a regular file)");
+    file_ = std::fopen(open_path.c_str(), "rb");
+    if (!file_) fail(std::string("cannot open (") + std::strerror(errno) + ")");
+    size_ = ec ? 0 : std::filesystem::file_size(open_path, ec);
+#else
+    fd_ = open(open_path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd_ < 0) fail(std::string("cannot open (") + std::strerror(errno) + ")");
+    struct stat st {};
+    if (fstat(fd_, &st) != 0) fail_errno("cannot open");
+    if (S_ISDIR(st.st_mode)) fail("cannot open (it is a folder)");
+    if (!S_ISREG(st.st_mode)) fail("cannot open (not a regular file)");
+    size_ = uint64_t(st.st_size);
+#endif
   }
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (!file) throw InputError(path, 0, std::string("cannot open (") + std::strerror(errno) + ")");
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> owned(file, &std::fclose);
-
-  // Read in blocks rather than trusting a size taken beforehand: the file may be a pipe, or
-  // change under us; the limit is checked as bytes arrive.
-  std::vector<uint8_t> bytes;
-  const uint64_t hint =
-      !ec && std::filesystem::is_regular_file(status) ? std::filesystem::file_size(path, ec) : 0;
-  if (!ec && hint > max_bytes) {
-    throw InputError(path, 0,
-                     "file too large (" + std::to_string(hint) + " bytes, the limit is " +
-                         std::to_string(max_bytes) + ")");
+  RegularFile(const RegularFile&) = delete;
+  RegularFile& operator=(const RegularFile&) = delete;
+  ~RegularFile() {
+#ifdef _WIN32
+    if (file_) std::fclose(file_);
+#else
+    if (fd_ >= 0) close(fd_);
+#endif
   }
-  if (!ec && hint > 0) bytes.reserve(static_cast<size_t>(hint));
-  constexpr size_t kBlock = 1 << 20;
+
+  uint64_t size() const { return size_; }  // when opened: a hint, the file may change
+
+  // Up to `n` bytes; fewer only at the end of the file.
+  size_t read(uint8_t* out, size_t n) {
+    size_t done = 0;
+#ifdef _WIN32
+    done = std::fread(out, 1, n, file_);
+    if (done < n && std::ferror(file_)) fail_errno("cannot read");
+#else
+    while (done < n) {
+      const ssize_t got = ::read(fd_, out + done, n - done);
+      if (got == 0) break;
+      if (got < 0) {
+        if (errno == EINTR) continue;
+        fail_errno("cannot read");
+      }
+      done += size_t(got);
+    }
+#endif
+    return done;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& message) { throw InputError(name_, 0, message); }
+  [[noreturn]] void fail_errno(const std::string& what) {
+    throw InputError(name_, 0, what + " (" + std::strerror(errno) + ")");
+  }
+
+  std::string name_;
+  uint64_t size_ = 0;
+#ifdef _WIN32
+  std::FILE* file_ = nullptr;
+#else
+  int fd_ = -1;
+#endif
+};
+
+// Reads in blocks rather than trusting the size taken at open: the file may change under us;
+// the limit is checked as bytes arrive.
+template <typename Buffer>
+Buffer read_whole_file(const std::string& open_path, const std::string& name, uint64_t max_bytes) {
+  RegularFile file(open_path, name);
+  if (file.size() > max_bytes) {
+    throw LimitError(name, 0,
+                     "file too large (" + std::to_string(file.size()) + " bytes, over the limit of " +
+                         std::to_string(max_bytes) + " bytes)");
+  }
+  Buffer bytes;
+  bytes.reserve(static_cast<size_t>(file.size()) + 1);
+  constexpr uint64_t kBlock = 1 << 20;
   for (;;) {
     const size_t old_size = bytes.size();
-    // Asking for one byte past the limit is how a file exactly at the limit is told apart from
-    // one over it.
+    // What the file said it holds and one byte more, to see it end there; then blocks while it
+    // grows. Asking for one byte past the limit is how a file exactly at the limit is told
+    // apart from one over it.
+    uint64_t want = old_size < file.size() ? file.size() - old_size + 1 : kBlock;
     const uint64_t room = max_bytes - old_size;
-    const size_t want = room >= kBlock ? kBlock : static_cast<size_t>(room) + 1;
-    bytes.resize(old_size + want);
-    const size_t got = std::fread(bytes.data() + old_size, 1, want, file);
+    if (want > room) want = room + 1;
+    bytes.resize(old_size + static_cast<size_t>(want));
+    const size_t got = file.read(reinterpret_cast<uint8_t*>(bytes.data()) + old_size, want);
     bytes.resize(old_size + got);
     if (bytes.size() > max_bytes) {
-      throw InputError(
-          path, 0, "file too large (over the limit of " + std::to_string(max_bytes) + " bytes)");
+      throw LimitError(
+          name, 0, "file too large (over the limit of " + std::to_string(max_bytes) + " bytes)");
     }
-    if (got < want) {
-      if (std::ferror(file)) {
-        throw InputError(path, 0, std::string("cannot read (") + std::strerror(errno) + ")");
-      }
-      break;
-    }
+    if (got < want) break;
   }
   return bytes;
+}
+
+// The path to open for `path` under the sandbox: resolved once here, so that what is opened is
+// what was checked.
+std::string sandboxed_path(const std::string& path, const Limits& limits) {
+  namespace fs = std::filesystem;
+  if (limits.sandbox.empty()) return path;
+  auto resolve = [](const std::string& p, std::error_code& ec) {
+    fs::path resolved = fs::weakly_canonical(fs::absolute(p, ec), ec).lexically_normal();
+    if (!resolved.has_filename() && resolved.has_relative_path()) resolved = resolved.parent_path();
+    return resolved;
+  };
+  std::error_code ec;
+  const fs::path root = resolve(limits.sandbox, ec);
+  if (ec) {
+    throw LimitError(limits.sandbox, 0,
+                     "cannot resolve the sandbox folder (" + ec.message() + ")");
+  }
+  const fs::path target = resolve(path, ec);
+  if (ec) throw LimitError(path, 0, "cannot resolve the path (" + ec.message() + ")");
+  // Component by component, so that "/a/bc" is not taken to be inside "/a/b".
+  if (std::mismatch(root.begin(), root.end(), target.begin(), target.end()).first != root.end()) {
+    throw LimitError(path, 0,
+                     "outside the sandbox folder " + root.string() + " (resolves to " +
+                         target.string() + ")");
+  }
+  return target.string();
+}
+
+}  // namespace
+
+void check_sandbox(const std::string& path, const Limits& limits) { sandboxed_path(path, limits); }
+
+std::vector<uint8_t> read_file(const std::string& path, uint64_t max_bytes) {
+  return read_whole_file<std::vector<uint8_t>>(path, path, max_bytes);
+}
+
+std::vector<uint8_t> read_file(const std::string& path, const Limits& limits) {
+  return read_whole_file<std::vector<uint8_t>>(sandboxed_path(path, limits), path,
+                                               limits.max_file_bytes);
+}
+
+std::string read_text_file(const std::string& path, const Limits& limits) {
+  return read_whole_file<std::string>(sandboxed_path(path, limits), path, limits.max_file_bytes);
 }
 
 void write_file_atomically(const std::string& path, const std::vector<uint8_t>& bytes) {
@@ -203,19 +305,29 @@ void write_file_atomically(const std::string& path, const std::vector<uint8_t>& 
   throw std::runtime_error(path + ": cannot write (" + std::strerror(saved_errno) + ")");
 }
 
-Image8 load_image(const std::string& path, const Limits& limits) {
-  const std::vector<uint8_t> bytes = read_file(path, limits.max_file_bytes);
+void check_texel_budget(const std::string& name, uint64_t width, uint64_t height,
+                        uint64_t max_texels) {
+  if (width * height > max_texels) {
+    throw LimitError(name, 0,
+                     "image is " + std::to_string(width) + "x" + std::to_string(height) +
+                         ": more pixels than the texture memory limit leaves room for (" +
+                         std::to_string(max_texels) + ")");
+  }
+}
+
+Image8 load_image(const std::string& path, const Limits& limits, uint64_t max_texels) {
+  const std::vector<uint8_t> bytes = read_file(path, limits);
   static constexpr uint8_t kPng[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
   static constexpr uint8_t kJpeg[] = {0xFF, 0xD8, 0xFF};
   static constexpr uint8_t kBmp[] = {'B', 'M'};
   if (starts_with(bytes, kPng, sizeof kPng)) {
-    return decode_png(bytes.data(), bytes.size(), path, limits);
+    return decode_png(bytes.data(), bytes.size(), path, limits, max_texels);
   }
   if (starts_with(bytes, kJpeg, sizeof kJpeg) || starts_with(bytes, kBmp, sizeof kBmp)) {
-    return decode_stb(bytes.data(), bytes.size(), path, limits);
+    return decode_stb(bytes.data(), bytes.size(), path, limits, max_texels);
   }
   // TGA has no signature at the start (the TGA 2.0 footer is optional), so it goes by name.
-  if (lower_extension(path) == ".tga") return decode_tga(bytes.data(), bytes.size(), path, limits);
+  if (lower_extension(path) == ".tga") return decode_tga(bytes.data(), bytes.size(), path, limits, max_texels);
   throw InputError(path, 0, "unrecognised image format (not PNG, JPEG, BMP or .tga)");
 }
 

@@ -21,14 +21,24 @@ struct Image8 {
 };
 
 // Decodes a TGA/PNG/JPEG/BMP file, picking the decoder by magic bytes (TGA, which has none,
-// by extension). Throws InputError naming the file for a missing, truncated, corrupt (PNG CRC)
-// or over-limit image (either side > limits.max_texture_dimension, or 0).
-Image8 load_image(const std::string& path, const Limits& limits);
+// by extension). Throws InputError naming the file for a missing, truncated or corrupt (PNG
+// CRC) image, LimitError for an over-limit one (either side > limits.max_texture_dimension,
+// more decoded bytes than limits.max_texture_bytes_total, or more than `max_texels` pixels —
+// what a caller that keeps more per pixel than the 8-bit image passes to stay in its budget).
+// Every limit is checked from the header, before the image is allocated.
+Image8 load_image(const std::string& path, const Limits& limits, uint64_t max_texels = UINT64_MAX);
 
 // The decoders, on an image already in memory. `name` is used in error messages.
-Image8 decode_tga(const uint8_t* data, size_t size, const std::string& name, const Limits& limits);
-Image8 decode_png(const uint8_t* data, size_t size, const std::string& name, const Limits& limits);
-Image8 decode_stb(const uint8_t* data, size_t size, const std::string& name, const Limits& limits);
+Image8 decode_tga(const uint8_t* data, size_t size, const std::string& name, const Limits& limits,
+                  uint64_t max_texels = UINT64_MAX);
+Image8 decode_png(const uint8_t* data, size_t size, const std::string& name, const Limits& limits,
+                  uint64_t max_texels = UINT64_MAX);
+Image8 decode_stb(const uint8_t* data, size_t size, const std::string& name, const Limits& limits,
+                  uint64_t max_texels = UINT64_MAX);
+
+// Throws LimitError when a width × height image is over `max_texels` (the decoders' shared check).
+void check_texel_budget(const std::string& name, uint64_t width, uint64_t height,
+                        uint64_t max_texels);
 
 // Writes an 8-bit PNG (1..4 channels) with libspng through a temporary file and rename.
 // Throws std::runtime_error on I/O failure (the temporary is removed).
@@ -41,8 +51,17 @@ void write_png(const std::string& path, const Image8& image);
 void write_float_image(const std::string& path, int width, int height, int channels,
                        const float* pixels);
 
-// Reads a whole file, refusing one over max_bytes. Throws InputError("FILE: cannot open ...").
+// Reads a whole regular file (a folder, device, FIFO or socket is refused before it is read, so
+// /dev/zero or a pipe cannot hang or exhaust memory), refusing one over max_bytes (LimitError).
+// Throws InputError("FILE: cannot open ...").
 std::vector<uint8_t> read_file(const std::string& path, uint64_t max_bytes);
+// The same under `limits`: max_file_bytes, and the sandbox checked first.
+std::vector<uint8_t> read_file(const std::string& path, const Limits& limits);
+std::string read_text_file(const std::string& path, const Limits& limits);
+
+// Throws LimitError naming `path` unless limits.sandbox is empty or `path` resolves (absolute,
+// symlinks and ".." followed as far as the path exists) to the sandbox folder or below it.
+void check_sandbox(const std::string& path, const Limits& limits);
 
 // Writes bytes to `path` via a temporary file in the same folder, fsync and rename.
 void write_file_atomically(const std::string& path, const std::vector<uint8_t>& bytes);

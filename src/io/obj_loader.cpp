@@ -3,6 +3,8 @@
 // statement into ObjModel. Every malformed statement is an InputError naming FILE:LINE.
 #include "io/obj_loader.h"
 
+#include "io/image_io.h"
+
 #include <fmt/format.h>
 
 #include <charconv>
@@ -34,25 +36,6 @@ bool iequals(std::string_view a, std::string_view b) {
     if (x != y) return false;
   }
   return true;
-}
-
-std::string read_whole_file(const std::string& path, const Limits& limits) {
-  std::error_code ec;
-  const uintmax_t size = fs::file_size(path, ec);  // fails for a missing file or a folder
-  if (ec) throw InputError(path, 0, "cannot open file");
-  if (size > limits.max_file_bytes) {
-    throw InputError(
-        path, 0,
-        fmt::format("file is {} bytes, over the limit of {} bytes", size, limits.max_file_bytes));
-  }
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
-                                                       &std::fclose);
-  if (!file) throw InputError(path, 0, "cannot open file");
-  std::string data(size_t(size), '\0');
-  if (std::fread(data.data(), 1, data.size(), file.get()) != data.size()) {
-    throw InputError(path, 0, "cannot read file");
-  }
-  return data;
 }
 
 // Splits a buffer into logical lines. LF or CRLF ends a line; a backslash right before the line
@@ -569,7 +552,7 @@ Counts prescan(std::string_view text, const std::string& path, const Limits& lim
       case Keyword::kF:
         if (tokens >= 4) counts.triangles += tokens - 3;  // corners - 2
         if (counts.triangles > limits.max_triangles) {
-          throw InputError(
+          throw LimitError(
               path, statement_line,
               fmt::format("more than {} triangles, over the triangle limit", limits.max_triangles));
         }
@@ -596,8 +579,7 @@ class ObjParser {
         diagnostics_(diagnostics),
         repeated_(path, diagnostics) {}
 
-  ObjModel run() {
-    const std::string text = read_whole_file(path_, limits_);
+  ObjModel run(std::string_view text) {
     counts_ = prescan(text, path_, limits_);
     model_.positions.reserve(counts_.positions);
     model_.uvs.reserve(counts_.uvs);
@@ -811,6 +793,9 @@ class ObjParser {
       return;
     }
     const std::string whole = resolve_path(folder_, unescape_file_name(rest));
+    // Outside the sandbox is an error before anything is asked of the file system, so that
+    // the answer never tells whether a file out there exists.
+    check_sandbox(whole, limits_);
     std::error_code ec;
     if (fs::is_regular_file(whole, ec)) {
       load_material_library(whole);
@@ -833,6 +818,7 @@ class ObjParser {
       }
     }
     end_name();
+    for (const std::string& path : paths) check_sandbox(path, limits_);
     size_t found = 0;
     for (const std::string& path : paths) found += fs::is_regular_file(path, ec) ? 1 : 0;
     if (found == 0) paths.assign(1, whole);  // report the line as one name, not its pieces
@@ -848,8 +834,7 @@ class ObjParser {
   }
 
   void load_material_library(const std::string& mtl_path) {
-    const std::string text = read_whole_file(mtl_path, limits_);
-    MtlParser(mtl_path, diagnostics_, model_.materials).parse(text);
+    parse_mtl(read_text_file(mtl_path, limits_), mtl_path, diagnostics_, model_.materials);
   }
 
   struct UsedName {
@@ -872,8 +857,18 @@ class ObjParser {
 
 }  // namespace
 
+void parse_mtl(std::string_view text, const std::string& path, Diagnostics& diagnostics,
+               std::vector<ObjMaterial>& materials) {
+  MtlParser(path, diagnostics, materials).parse(text);
+}
+
+ObjModel parse_obj(std::string_view text, const std::string& path, const Limits& limits,
+                   Diagnostics& diagnostics) {
+  return ObjParser(path, limits, diagnostics).run(text);
+}
+
 ObjModel load_obj(const std::string& path, const Limits& limits, Diagnostics& diagnostics) {
-  return ObjParser(path, limits, diagnostics).run();
+  return parse_obj(read_text_file(path, limits), path, limits, diagnostics);
 }
 
 }  // namespace facet

@@ -7,6 +7,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/diagnostics.h"
@@ -49,5 +50,15 @@ struct ObjModel {
 // MTL file, an unknown material in usemtl, a uv or normal index out of range (dropped), `l`/`p`
 // elements (ignored), unknown statements.
 ObjModel load_obj(const std::string& path, const Limits& limits, Diagnostics& diagnostics);
+
+// The same on OBJ text already in memory; `path` names it in messages and is where its MTL
+// libraries are looked for.
+ObjModel parse_obj(std::string_view text, const std::string& path, const Limits& limits,
+                   Diagnostics& diagnostics);
+
+// Appends the materials of one MTL library (text in memory, named `path`, texture paths
+// resolved against its folder) to `materials`.
+void parse_mtl(std::string_view text, const std::string& path, Diagnostics& diagnostics,
+               std::vector<ObjMaterial>& materials);
 
 }  // namespace facet

@@ -62,7 +62,8 @@ bool has_complete_iend(const uint8_t* data, size_t size) {
 
 }  // namespace
 
-Image8 decode_png(const uint8_t* data, size_t size, const std::string& name, const Limits& limits) {
+Image8 decode_png(const uint8_t* data, size_t size, const std::string& name, const Limits& limits,
+                  uint64_t max_texels) {
   SpngContext ctx(spng_ctx_new(0));
   if (!ctx) throw std::runtime_error("libspng: cannot create a decoder context");
   auto fail = [&](const std::string& what, int err) {
@@ -84,19 +85,24 @@ Image8 decode_png(const uint8_t* data, size_t size, const std::string& name, con
   spng_ihdr ihdr{};
   err = spng_get_ihdr(ctx.get(), &ihdr);
   if (err == SPNG_EUSER_WIDTH || err == SPNG_EUSER_HEIGHT) {
-    throw InputError(name, 0,
+    throw LimitError(name, 0,
                      "PNG is " + std::to_string(ihdr.width) + "x" + std::to_string(ihdr.height) +
                          " or larger, over the texture limit of " +
                          std::to_string(limits.max_texture_dimension));
   }
   if (err) fail("cannot read the header", err);
-  if (ihdr.width == 0 || ihdr.height == 0 ||
-      ihdr.width > static_cast<uint32_t>(limits.max_texture_dimension) ||
-      ihdr.height > static_cast<uint32_t>(limits.max_texture_dimension)) {
+  if (ihdr.width == 0 || ihdr.height == 0) {
     throw InputError(name, 0,
+                     "PNG is " + std::to_string(ihdr.width) + "x" + std::to_string(ihdr.height) +
+                         " (a side is 0)");
+  }
+  if (ihdr.width > static_cast<uint32_t>(limits.max_texture_dimension) ||
+      ihdr.height > static_cast<uint32_t>(limits.max_texture_dimension)) {
+    throw LimitError(name, 0,
                      "PNG is " + std::to_string(ihdr.width) + "x" + std::to_string(ihdr.height) +
                          ", outside 1.." + std::to_string(limits.max_texture_dimension));
   }
+  check_texel_budget(name, ihdr.width, ihdr.height, max_texels);
 
   // Keep grey, grey+alpha, RGB and RGBA as they are where the file is 8-bit (SPNG_FMT_PNG is then
   // exactly that layout); low-bit grey is widened with G8; anything else (palette, tRNS, 16-bit)
@@ -126,7 +132,7 @@ Image8 decode_png(const uint8_t* data, size_t size, const std::string& name, con
   err = spng_decoded_image_size(ctx.get(), fmt, &out_len);
   if (err) fail("cannot size the image", err);
   if (out_len > limits.max_texture_bytes_total) {
-    throw InputError(name, 0,
+    throw LimitError(name, 0,
                      "PNG decodes to " + std::to_string(out_len) +
                          " bytes, over the texture memory limit of " +
                          std::to_string(limits.max_texture_bytes_total));

@@ -84,7 +84,8 @@ bool valid_colour_bits(int bits) {
 
 }  // namespace
 
-Image8 decode_tga(const uint8_t* data, size_t size, const std::string& name, const Limits& limits) {
+Image8 decode_tga(const uint8_t* data, size_t size, const std::string& name, const Limits& limits,
+                  uint64_t max_texels) {
   if (size < kHeaderBytes) {
     throw InputError(
         name, 0,
@@ -163,7 +164,7 @@ Image8 decode_tga(const uint8_t* data, size_t size, const std::string& name, con
                          " (a side is 0)");
   }
   if (h.width > limits.max_texture_dimension || h.height > limits.max_texture_dimension) {
-    throw InputError(name, 0,
+    throw LimitError(name, 0,
                      "TGA is " + std::to_string(h.width) + "x" + std::to_string(h.height) +
                          ", over the texture limit of " +
                          std::to_string(limits.max_texture_dimension));
@@ -171,11 +172,12 @@ Image8 decode_tga(const uint8_t* data, size_t size, const std::string& name, con
   const uint64_t pixel_count = uint64_t{h.width} * h.height;
   const uint64_t out_bytes = pixel_count * out_channels;
   if (out_bytes > limits.max_texture_bytes_total) {
-    throw InputError(name, 0,
+    throw LimitError(name, 0,
                      "TGA decodes to " + std::to_string(out_bytes) +
                          " bytes, over the texture memory limit of " +
                          std::to_string(limits.max_texture_bytes_total));
   }
+  check_texel_budget(name, h.width, h.height, max_texels);
 
   // Skip the image ID, then read the colour map (present, and skipped, even for types 2/3).
   size_t pos = kHeaderBytes + h.id_length;

@@ -29,9 +29,25 @@ int worker_count(int requested) {
   return std::max(1, int(std::thread::hardware_concurrency()));
 }
 
+// The frame's working memory, estimated before any of it is allocated: per sample a triangle id
+// and a depth, per supersampled pixel a linear colour, per output pixel the Framebuffer (RGBA8,
+// depth, linear) and the largest encoded copy an output file makes (linear .npy, 16 bytes), and
+// per shadow-map face its depth texels.
+uint64_t frame_bytes(const RenderOptions& o, const SceneData* scene) {
+  const uint64_t pixels = uint64_t(o.width) * uint64_t(o.height);
+  const uint64_t grid = pixels * uint64_t(o.ssaa) * uint64_t(o.ssaa);
+  uint64_t bytes = grid * uint64_t(o.msaa) * (sizeof(uint32_t) + sizeof(float)) +
+                   grid * sizeof(glm::vec3) + pixels * (4 + sizeof(float) + 3 * sizeof(float) + 16);
+  if (scene && o.shadows == ShadowMode::kMap) {
+    const uint64_t face = uint64_t(o.shadow_map_size) * uint64_t(o.shadow_map_size) * sizeof(float);
+    for (const Light& light : scene->lights) bytes += face * (light.type == LightType::kPoint ? 6 : 1);
+  }
+  return bytes;
+}
+
 }  // namespace
 
-void validate_options(const RenderOptions& o, const Limits& limits) {
+void validate_options(const RenderOptions& o, const Limits& limits, const SceneData* scene) {
   auto fail = [](const std::string& message) { throw InputError(message); };
   if (o.width < 1 || o.height < 1 || o.width > limits.max_output_dimension ||
       o.height > limits.max_output_dimension)
@@ -47,16 +63,36 @@ void validate_options(const RenderOptions& o, const Limits& limits) {
     fail("the supersampled image would be over " + std::to_string(limits.max_output_dimension) +
          " pixels on a side");
   if (o.anisotropy < 1 || o.anisotropy > 16) fail("anisotropy must be in 1..16");
-  if (o.threads < 0) fail("threads must be 0 (all cores) or more");
+  if (o.seed_method && (o.msaa != 1 || o.ssaa != 1)) fail("the seed method has one sample per pixel");
+  if (o.threads < 0 || o.threads > 1024) fail("threads must be in 0..1024 (0 = all cores)");
   if (o.shadows == ShadowMode::kRay && !kRayShadowsAvailable)
     fail("ray shadows need Embree, which this build lacks");
   if (o.shadow_map_size < 16 || o.shadow_map_size > 16384) fail("shadow map size must be in 16..16384");
   if (!(o.exposure >= 0.0f) || !std::isfinite(o.exposure)) fail("exposure must be finite and >= 0");
+  // Sizes are in range here, so the estimate cannot overflow.
+  if (const uint64_t bytes = frame_bytes(o, scene); bytes > limits.max_frame_bytes)
+    throw LimitError("the frame needs about " + std::to_string(bytes >> 20) +
+                     " MiB (image, samples and shadow maps), over the memory limit of " +
+                     std::to_string(limits.max_frame_bytes >> 20) + " MiB (--max-memory)");
+}
+
+void validate_camera(const Camera& c) {
+  auto finite = [](const Vec3& v) {
+    return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+  };
+  if (!finite(c.position) || !finite(c.look_at) || !finite(c.up))
+    throw InputError("the camera's position, look_at and up must be finite");
+  if (!(c.fov_y_degrees > 0.0f && c.fov_y_degrees < 180.0f))
+    throw InputError("the camera's fov_y must be in (0, 180) degrees");
+  // The setup stage relies on near > 0: clipping at z = -w then keeps w > 0 (SPEC §4).
+  if (!(c.near_plane > 0.0f && c.far_plane > c.near_plane && std::isfinite(c.far_plane)))
+    throw InputError("the camera needs 0 < near < far, both finite");
 }
 
 FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
                                  const RenderOptions& options, Framebuffer& out) {
-  validate_options(options, scene.limits);
+  validate_options(options, scene.limits, &scene);
+  validate_camera(camera);
   FrameStats stats;
   stats.threads = worker_count(options.threads);
   const Clock::time_point frame_start = Clock::now();
@@ -119,8 +155,14 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
   t = Clock::now();
   const AlphaTestInputs alpha{&scene, &vertices_, &sources_, &attributes_, options.filter,
                                options.anisotropy};
-  parallel_for(tiles, stats.threads,
-               [&](int tile) { run_raster_tile(tile, bins_, triangles_, alpha, visibility_); });
+  if (options.seed_method) {
+    parallel_for(tiles, stats.threads, [&](int tile) {
+      run_raster_tile_every_triangle(tile, bins_, triangles_, visibility_);
+    });
+  } else {
+    parallel_for(tiles, stats.threads,
+                 [&](int tile) { run_raster_tile(tile, bins_, triangles_, alpha, visibility_); });
+  }
   stats.raster_ms = elapsed_ms(t);
 
   ShadeInputs inputs{&scene,        &view,          &vertices_,       &sources_,
@@ -133,7 +175,7 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
   stats.shade_ms = elapsed_ms(t);
 
   t = Clock::now();
-  prepare_framebuffer(options.width, options.height, out);
+  prepare_framebuffer(options.width, options.height, options.keep_linear, out);
   const int bands = (options.height + kTileSize - 1) / kTileSize;
   parallel_for(bands, stats.threads, [&](int band) {
     run_resolve(linear_, visibility_, options.ssaa, options.exposure, band * kTileSize,

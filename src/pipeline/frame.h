@@ -27,7 +27,13 @@ class FrameRenderer {
   RayShadows ray_shadows_;
 };
 
-// Checks the options against SPEC's ranges and this build's abilities (throws InputError).
-void validate_options(const RenderOptions& options, const Limits& limits);
+// Checks the options against SPEC's ranges and this build's abilities (throws InputError), and
+// the frame's estimated memory against limits.max_frame_bytes (LimitError), shadow maps
+// included when the scene is given.
+void validate_options(const RenderOptions& options, const Limits& limits,
+                      const SceneData* scene = nullptr);
+// Throws InputError unless position, look_at and up are finite, 0 < fov_y < 180 and
+// 0 < near < far < inf (a degenerate view direction only draws nothing).
+void validate_camera(const Camera& camera);
 
 }  // namespace facet

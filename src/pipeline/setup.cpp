@@ -157,17 +157,25 @@ SetupCounts setup_range(const VertexBuffer& vertices, const std::vector<SourceTr
     if (count < 3) continue;
 
     ScreenVertex screen[kMaxPolygon];
+    bool representable = true;
     for (int k = 0; k < count; ++k) {
       const glm::vec4& c = polygon[k].clip;
       float inv_w = 1.0f / c.w;
       float x = (c.x * inv_w * 0.5f + 0.5f) * width;
       float y = (0.5f - c.y * inv_w * 0.5f) * height;  // image y runs down
+      // Clipping keeps every point within the guard band, less than 2^21 pixels from the image
+      // (kGuardBandPixels). Only float overflow on the way there (clip coordinates near FLT_MAX,
+      // whose plane distances overflow to inf, making t NaN) breaks that; such a piece would
+      // overflow the 64-bit edge functions, so it is dropped, not snapped.
+      representable = representable && std::abs(x) < 2.0f * kGuardBandPixels &&
+                      std::abs(y) < 2.0f * kGuardBandPixels && c.w > 0.0f;
       screen[k].x = std::llround(double(x) * kSubpixelScale);
       screen[k].y = std::llround(double(y) * kSubpixelScale);
       screen[k].z = c.z * inv_w * 0.5f + 0.5f;
       screen[k].inv_w = inv_w;
       screen[k].bary = polygon[k].bary;
     }
+    if (!representable) continue;
 
     bool survived = false;
     for (int k = 1; k + 1 < count; ++k) {

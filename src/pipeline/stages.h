@@ -66,6 +66,12 @@ struct AlphaTestInputs {
 void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleSetup>& triangles,
                      const AlphaTestInputs& alpha, VisibilityBuffer& visibility);
 
+// raster.cpp: the seed renderer's method, for `facet bench --seed-method` only: every pixel of
+// the tile tested against every triangle of the frame, at the pixel centre, one sample.
+void run_raster_tile_every_triangle(int tile, const TileBins& bins,
+                                    const std::vector<TriangleSetup>& triangles,
+                                    VisibilityBuffer& visibility);
+
 // shade.cpp: shades one tile: the MSAA-averaged linear colour of each of its pixels.
 struct ShadeInputs {
   const SceneData* scene;

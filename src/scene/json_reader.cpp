@@ -104,7 +104,7 @@ class TreeBuilder : public nlohmann::json_sax<nlohmann::json> {
   }
   bool open(JsonNode::Kind kind) {
     if (int(stack_.size()) >= kMaxJsonDepth)
-      throw InputError(file_, cursor_->line,
+      throw LimitError(file_, cursor_->line,
                        "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
     JsonNode node;
     node.kind = kind;
@@ -121,6 +121,9 @@ class TreeBuilder : public nlohmann::json_sax<nlohmann::json> {
     return true;
   }
   JsonNode* place(JsonNode node, int line) {
+    if (++values_ > kMaxJsonValues)
+      throw LimitError(file_, line,
+                       "more than " + std::to_string(kMaxJsonValues) + " JSON values");
     node.line = line;
     if (stack_.empty()) {
       root = std::move(node);
@@ -142,6 +145,7 @@ class TreeBuilder : public nlohmann::json_sax<nlohmann::json> {
   // Pointers into the tree stay valid: a container is only appended to while it is the
   // innermost open one, and its children's storage is not touched after they close.
   std::vector<JsonNode*> stack_;
+  uint64_t values_ = 0;
   std::string pending_key_;
   int pending_key_line_ = 0;
 };

@@ -1,4 +1,6 @@
+#include <cctype>
 #include <cmath>
+#include <filesystem>
 
 #include "io/image_io.h"
 #include "scene/primitives.h"
@@ -58,16 +60,21 @@ int SceneBuilder::texture(const std::string& path, bool srgb) {
     index = int(scene_.textures.size()) - 1;
   } else {
     try {
-      Image8 image = load_image(path, options_.limits);
-      // The mip chain adds a third to the base level.
-      uint64_t bytes = uint64_t(image.width) * image.height * sizeof(glm::vec4) * 4 / 3;
-      if (texture_bytes_ + bytes > options_.limits.max_texture_bytes_total)
-        throw InputError(path, 0, "decoded textures would exceed the limit of " +
+      // Textures are kept as float RGBA, and the mip chain adds a third to the base level: the
+      // decoder refuses, from the header, an image that would not fit what is left.
+      constexpr uint64_t kBytesPerTexelNumerator = sizeof(glm::vec4) * 4, kDenominator = 3;
+      const uint64_t left = options_.limits.max_texture_bytes_total - texture_bytes_;
+      Image8 image = load_image(path, options_.limits, left / kBytesPerTexelNumerator * kDenominator);
+      uint64_t bytes = uint64_t(image.width) * image.height * kBytesPerTexelNumerator / kDenominator;
+      if (bytes > left)
+        throw LimitError(path, 0, "decoded textures would exceed the limit of " +
                                       std::to_string(options_.limits.max_texture_bytes_total) +
                                       " bytes");
       texture_bytes_ += bytes;
       scene_.textures.push_back(texture_from_image(image, path, srgb));
       index = int(scene_.textures.size()) - 1;
+    } catch (const LimitError&) {
+      throw;  // over a limit or outside the sandbox: an error, never a texture left out
     } catch (const InputError& error) {
       // SPEC §5: a missing or corrupt texture is a warning and the neutral default (no map).
       diagnostics_.warn("", 0, std::string(error.what()) + " (texture ignored)");
@@ -80,6 +87,12 @@ int SceneBuilder::texture(const std::string& path, bool srgb) {
 const SceneBuilder::LoadedModel& SceneBuilder::model(const std::string& path, NormalsMode mode) {
   auto key = std::make_pair(path, int(mode));
   if (auto it = models_.find(key); it != models_.end()) return it->second;
+  // OBJ is the one model format so far; anything else (a scene naming itself as its mesh, an
+  // image) would otherwise be parsed as OBJ and read as nothing but unknown statements.
+  std::string extension = std::filesystem::path(path).extension().string();
+  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (extension != ".obj")
+    throw InputError(path, 0, "unknown model type \"" + extension + "\" (expected an .obj model)");
   ObjModel obj = load_obj(path, options_.limits, diagnostics_);
   LoadedModel loaded;
   loaded.geometry = std::make_shared<MeshGeometry>(build_mesh(obj, mode));

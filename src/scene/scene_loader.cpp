@@ -319,20 +319,32 @@ void read_object(const SceneFileReader& r, const JsonNode& node, const std::stri
     r.expect_kind(*primitive, Kind::kString, "\"primitive\"");
     const std::string& type = primitive->string;
     MeshGeometry geometry;
+    // A sphere or torus has segments × rings × 2 triangles: refused before it is built.
+    auto grid_size = [&](int segments, int rings) {
+      const uint64_t triangles = uint64_t(segments) * uint64_t(rings) * 2;
+      if (scene.triangle_count() + triangles > scene.limits.max_triangles)
+        throw LimitError(r.file(), node.line,
+                         "a " + type + " of " + std::to_string(triangles) +
+                             " triangles takes the scene over the limit of " +
+                             std::to_string(scene.limits.max_triangles));
+      return std::pair{segments, rings};
+    };
     if (type == "plane") {
       geometry = make_plane(r.vec2(node, "size", glm::vec2(1.0f)),
                             r.vec2(node, "uv_scale", glm::vec2(1.0f)));
     } else if (type == "cube") {
       geometry = make_cube(r.scale3(node, "size", glm::vec3(1.0f)));
     } else if (type == "sphere") {
-      geometry = make_sphere(r.number(node, "radius", 0.5f, 0.0f, kHuge),
-                             r.integer(node, "segments", 32, 3, 4096),
-                             r.integer(node, "rings", 16, 2, 4096));
+      const float radius = r.number(node, "radius", 0.5f, 0.0f, kHuge);
+      const auto [segments, rings] = grid_size(r.integer(node, "segments", 32, 3, 4096),
+                                               r.integer(node, "rings", 16, 2, 4096));
+      geometry = make_sphere(radius, segments, rings);
     } else if (type == "torus") {
-      geometry = make_torus(r.number(node, "radius", 1.0f, 0.0f, kHuge),
-                            r.number(node, "tube", 0.25f, 0.0f, kHuge),
-                            r.integer(node, "segments", 48, 3, 4096),
-                            r.integer(node, "rings", 24, 3, 4096));
+      const float radius = r.number(node, "radius", 1.0f, 0.0f, kHuge);
+      const float tube = r.number(node, "tube", 0.25f, 0.0f, kHuge);
+      const auto [segments, rings] = grid_size(r.integer(node, "segments", 48, 3, 4096),
+                                               r.integer(node, "rings", 24, 3, 4096));
+      geometry = make_torus(radius, tube, segments, rings);
     } else {
       r.fail(*primitive, "unknown primitive \"" + type + "\" (plane, cube, sphere or torus)");
     }
@@ -346,15 +358,19 @@ void read_object(const SceneFileReader& r, const JsonNode& node, const std::stri
 
 void check_triangle_limit(const SceneData& scene, const std::string& file, const Limits& limits) {
   if (scene.triangle_count() > limits.max_triangles)
-    throw InputError(file, 0, "the scene has " + std::to_string(scene.triangle_count()) +
+    throw LimitError(file, 0, "the scene has " + std::to_string(scene.triangle_count()) +
                                   " triangles, over the limit of " +
                                   std::to_string(limits.max_triangles));
 }
 
 
 std::unique_ptr<SceneData> load_scene_file(const std::string& path, const LoadOptions& options) {
-  std::vector<uint8_t> bytes = read_file(path, options.limits.max_file_bytes);
-  JsonNode root = parse_json(std::string(bytes.begin(), bytes.end()), path);
+  return load_scene_text(read_text_file(path, options.limits), path, options);
+}
+
+std::unique_ptr<SceneData> load_scene_text(const std::string& text, const std::string& path,
+                                           const LoadOptions& options) {
+  JsonNode root = parse_json(text, path);
   SceneFileReader r(path);
   r.expect_keys(root, "the scene", {"camera", "image", "render", "ambient", "lights", "objects"});
 

@@ -15,6 +15,10 @@
 namespace facet {
 
 std::unique_ptr<SceneData> load_scene_file(const std::string& path, const LoadOptions& options);
+// The same on the text of a scene file already in memory; `path` names it in messages and is
+// what its relative paths are relative to.
+std::unique_ptr<SceneData> load_scene_text(const std::string& text, const std::string& path,
+                                           const LoadOptions& options);
 std::unique_ptr<SceneData> load_bare_model(const std::string& path, const LoadOptions& options);
 std::unique_ptr<SceneData> make_demo_scene(const LoadOptions& options);
 

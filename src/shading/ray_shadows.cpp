@@ -210,6 +210,13 @@ float RayShadows::visibility(size_t light_index, glm::vec3 p, glm::vec3 n) const
     direction = to_light / distance;
     tfar = distance * (1.0f - kFarShrink);
   }
+  // Embree asserts that a ray's origin and direction lie within ±1.844e18 (FLT_LARGE in its
+  // rtcore_ray.h), NaN excluded; a point out there (a huge or broken coordinate in a model)
+  // cannot be traced, and is taken as lit.
+  constexpr float kEmbreeLargest = 1.844e18f;
+  for (int i = 0; i < 3; ++i)
+    if (!(std::abs(origin[i]) <= kEmbreeLargest && std::abs(direction[i]) <= kEmbreeLargest))
+      return 1.0f;
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRay ray{};

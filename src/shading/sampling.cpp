@@ -16,16 +16,27 @@ const glm::vec4& texel(const TextureLevel& level, int i, int j) {
   return level.texels[size_t(wrap(j, level.height)) * level.width + wrap(i, level.width)];
 }
 
+// floor(x) as an int that wraps to the same texel of a `size`-texel axis, for any float: a uv
+// may be huge (1e38 in a file) or, from a degenerate interpolation, infinite or NaN, where the
+// plain conversion is undefined. Past 2^30 a float is a whole number and fmod is exact, so the
+// wrapped texel is still the exact one; NaN and ±inf take texel 0.
+int floor_texel(float x, int size) {
+  float f = std::floor(x);
+  if (!(std::abs(f) < 1073741824.0f)) f = std::isfinite(f) ? std::fmod(f, float(size)) : 0.0f;
+  return int(f);
+}
+
 }  // namespace
 
 glm::vec4 sample_nearest(const TextureLevel& level, glm::vec2 uv) {
-  return texel(level, int(std::floor(uv.x * level.width)), int(std::floor(uv.y * level.height)));
+  return texel(level, floor_texel(uv.x * level.width, level.width),
+               floor_texel(uv.y * level.height, level.height));
 }
 
 glm::vec4 sample_bilinear(const TextureLevel& level, glm::vec2 uv) {
   float x = uv.x * level.width - 0.5f, y = uv.y * level.height - 0.5f;
   float fx = std::floor(x), fy = std::floor(y);
-  int i = int(fx), j = int(fy);
+  int i = floor_texel(x, level.width), j = floor_texel(y, level.height);
   float ax = x - fx, ay = y - fy;
   glm::vec4 bottom = glm::mix(texel(level, i, j), texel(level, i + 1, j), ax);
   glm::vec4 top = glm::mix(texel(level, i, j + 1), texel(level, i + 1, j + 1), ax);
@@ -59,7 +70,7 @@ AnisotropicFootprint anisotropic_footprint(const Texture& texture, const UvGradi
   AnisotropicFootprint f;
   if (rho_min > 0.0f) {
     float ratio = std::ceil(rho_max / rho_min);
-    f.probes = int(std::min(ratio, float(max_anisotropy)));
+    f.probes = ratio < float(max_anisotropy) ? int(ratio) : max_anisotropy;  // NaN, inf: the most
   } else {
     f.probes = rho_max > 0.0f ? max_anisotropy : 1;
   }

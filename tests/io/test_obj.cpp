@@ -395,7 +395,7 @@ TEST(ObjLoader, MissingFileAndSizeLimit) {
     load((fs::path(dir) / "nothing.obj").string(), diagnostics);
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
-    EXPECT_TRUE(contains(e.what(), "nothing.obj: cannot open file")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "nothing.obj: cannot open (")) << e.what();
   }
   EXPECT_THROW(load(dir, diagnostics), InputError);  // a folder
   const std::string path = write_file(dir, "m.obj", kSquare);
