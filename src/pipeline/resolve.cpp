@@ -62,17 +62,25 @@ void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& v
   static const SrgbEncoder srgb;
   for (int y = row_begin; y < row_end; ++y) {
     for (int x = 0; x < width; ++x) {
-      glm::vec3 sum(0.0f);
+      glm::vec3 colour;
       float nearest = 1.0f;
-      for (int sy = 0; sy < ssaa; ++sy) {
-        for (int sx = 0; sx < ssaa; ++sx) {
-          size_t p = size_t(y * ssaa + sy) * visibility.width + size_t(x * ssaa + sx);
-          sum += linear[p];
-          for (int s = 0; s < samples; ++s)
-            nearest = std::min(nearest, visibility.depth[p * samples + s]);
+      if (ssaa == 1) {  // the common case, without the block loops
+        const size_t p = size_t(y) * visibility.width + size_t(x);
+        colour = linear[p];
+        const float* depth = &visibility.depth[p * samples];
+        for (int s = 0; s < samples; ++s) nearest = std::min(nearest, depth[s]);
+      } else {
+        glm::vec3 sum(0.0f);
+        for (int sy = 0; sy < ssaa; ++sy) {
+          for (int sx = 0; sx < ssaa; ++sx) {
+            size_t p = size_t(y * ssaa + sy) * visibility.width + size_t(x * ssaa + sx);
+            sum += linear[p];
+            for (int s = 0; s < samples; ++s)
+              nearest = std::min(nearest, visibility.depth[p * samples + s]);
+          }
         }
+        colour = sum * weight;
       }
-      glm::vec3 colour = sum * weight;
       size_t o = size_t(y) * width + x;
       if (!out.linear.empty()) {
         out.linear[o * 3 + 0] = colour.r;

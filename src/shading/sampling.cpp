@@ -38,8 +38,13 @@ glm::vec4 sample_bilinear(const TextureLevel& level, glm::vec2 uv) {
   float fx = std::floor(x), fy = std::floor(y);
   int i = floor_texel(x, level.width), j = floor_texel(y, level.height);
   float ax = x - fx, ay = y - fy;
-  glm::vec4 bottom = glm::mix(texel(level, i, j), texel(level, i + 1, j), ax);
-  glm::vec4 top = glm::mix(texel(level, i, j + 1), texel(level, i + 1, j + 1), ax);
+  // Wrap the 2×2 footprint once: its second column/row is the next texel, or texel 0 past the edge.
+  const int i0 = wrap(i, level.width), j0 = wrap(j, level.height);
+  const int i1 = i0 + 1 == level.width ? 0 : i0 + 1, j1 = j0 + 1 == level.height ? 0 : j0 + 1;
+  const glm::vec4* row0 = &level.texels[size_t(j0) * level.width];
+  const glm::vec4* row1 = &level.texels[size_t(j1) * level.width];
+  glm::vec4 bottom = glm::mix(row0[i0], row0[i1], ax);
+  glm::vec4 top = glm::mix(row1[i0], row1[i1], ax);
   return glm::mix(bottom, top, ay);
 }
 
