@@ -83,7 +83,8 @@ def to_text(scene):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", default=os.path.join(ROOT, "bench", "scenes"),
                         help="folder for field_*.json (default: bench/scenes)")
     args = parser.parse_args()

@@ -122,7 +122,8 @@ def plot_matplotlib(result, path, title):
     ax.set_xticks(ks)
     ax.set_xlabel("threads")
     ax.set_ylabel("speed-up over 1 thread")
-    ax.set_title(f"threads: {result['threads_scene']}, 1920x1080")
+    two = f"; 2 threads: {t[1]['speedup']:.2f}x" if len(t) >= 2 else ""
+    ax.set_title(f"threads: {result['threads_scene']}, 1920x1080{two}")
     for r in t:
         ax.annotate(f"{r['ms']:.0f} ms", (r["threads"], r["speedup"]), textcoords="offset points",
                     xytext=(5, -12), fontsize=8)
@@ -141,7 +142,8 @@ def plot_matplotlib(result, path, title):
         ax.yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         ax.set_xlabel(xlabel + " (log)")
         ax.set_ylabel("frame ms (log)")
-        ax.set_title(f"{key}: {name}")
+        growth = f"; exponent {result[key + '_exponent']:.2f}" if key + "_exponent" in result else ""
+        ax.set_title(f"{key}: {name}{growth}")
         for x, y in zip(xs, ys):
             ax.annotate(f"{y:.0f}", (x, y), textcoords="offset points", xytext=(4, 6), fontsize=8)
         ax.legend()
@@ -197,7 +199,8 @@ def plot_svg(result, path, title):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--frames", type=int, help="timed frames per point (default 5, quick 3)")
     parser.add_argument("--warmup", type=int, default=1)
     parser.add_argument("--build", default="build/release", help="build folder")

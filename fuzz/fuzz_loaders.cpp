@@ -14,11 +14,15 @@
 namespace facet::fuzz {
 namespace {
 
-std::string in_fixture(const char* name) { return std::string(fixture_dir()) + "/" + name; }
+std::string in_fixture(const char* name) {
+  return std::string(fixture_dir()) + "/" + name;
+}
 
 // Both settings of --strict are worth reaching; the input length picks one, so that every byte
 // of the input stays text.
-bool strict_for(size_t size) { return size % 2 == 1; }
+bool strict_for(size_t size) {
+  return size % 2 == 1;
+}
 
 template <typename Body>
 int guarded(Body body) {

@@ -25,10 +25,13 @@ class ByteReader {
 
   // One selector byte: a special value, a small exact one, or 4 raw bytes (any bit pattern).
   float number() {
-    static constexpr float kSpecial[] = {0.0f, -0.0f, std::numeric_limits<float>::quiet_NaN(),
-                                         INFINITY, -INFINITY, 1e38f, -1e38f, FLT_MIN, 1e-40f,
-                                         -1e-45f, FLT_MAX, -FLT_MAX, 1e-7f, 1e7f, 65536.5f,
-                                         -4194304.0f};
+    static constexpr float kSpecial[] = {
+        0.0f,       -0.0f,     std::numeric_limits<float>::quiet_NaN(),
+        INFINITY,   -INFINITY, 1e38f,
+        -1e38f,     FLT_MIN,   1e-40f,
+        -1e-45f,    FLT_MAX,   -FLT_MAX,
+        1e-7f,      1e7f,      65536.5f,
+        -4194304.0f};
     const uint8_t selector = byte();
     if (selector < 16) return kSpecial[selector];
     if (selector < 192) return (float(selector) - 104.0f) / 16.0f;  // -5.5 .. 5.44
@@ -141,7 +144,8 @@ int pipeline(const uint8_t* data, size_t size) {
   texture.levels[0].width = 5;
   texture.levels[0].height = 3;
   for (int i = 0; i < 15; ++i)
-    texture.levels[0].texels.emplace_back(float(i % 2), float(i % 3) * 0.5f, 0.25f, float(i % 4) / 3.0f);
+    texture.levels[0].texels.emplace_back(float(i % 2), float(i % 3) * 0.5f, 0.25f,
+                                          float(i % 4) / 3.0f);
   build_mip_chain(texture);
   scene.textures.push_back(std::move(texture));
   const int materials = 1 + in.choice(3);

@@ -25,8 +25,8 @@ struct Target {
   const char* name;  // the folder name under fuzz/corpus/ and fuzz/regressions/
   int (*run)(const uint8_t* data, size_t size);
 };
-inline constexpr Target kTargets[] = {{"obj", obj}, {"mtl", mtl},     {"tga", tga},
-                                      {"png", png}, {"stb", stb},     {"scene", scene},
+inline constexpr Target kTargets[] = {{"obj", obj},          {"mtl", mtl}, {"tga", tga},
+                                      {"png", png},          {"stb", stb}, {"scene", scene},
                                       {"pipeline", pipeline}};
 
 // Limits small enough that no input can make a target allocate more than a few tens of MiB or run

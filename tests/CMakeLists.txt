@@ -19,7 +19,8 @@ endfunction()
 facet_tests(test_io io facet_io)
 facet_tests(test_scene scene facet_scene)
 facet_tests(test_pipeline pipeline facet_pipeline facet)
-facet_tests(test_cli cli facet nlohmann_json::nlohmann_json)
+find_package(ZLIB REQUIRED)  # test_hostile deflates its decompression bombs
+facet_tests(test_cli cli facet facet_io nlohmann_json::nlohmann_json ZLIB::ZLIB)
 add_dependencies(test_cli facet_cli)
 # The fuzz targets' kept inputs (fuzz/corpus, fuzz/regressions) through their entry points.
 facet_tests(test_fuzz fuzz facet_fuzz_entries)

@@ -17,9 +17,11 @@ using Vec3 = std::array<float, 3>;
 
 // Bad or over-limit input: a message "FILE[:LINE]: what is wrong" (SPEC §2). The CLI prints it
 // as "error: ..." and exits with code 2.
+// The message is always one line of at most about 1 KiB: control characters become '?', and a
+// longer quote from the file is cut.
 class InputError : public std::runtime_error {
  public:
-  explicit InputError(const std::string& message) : std::runtime_error(message) {}
+  explicit InputError(const std::string& message);
   // "FILE:LINE: message"; line 0 leaves the line out, an empty file leaves both out.
   InputError(const std::string& file, int line, const std::string& message);
 };

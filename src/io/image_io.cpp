@@ -157,7 +157,8 @@ class RegularFile {
 #endif
   }
 
-  uint64_t size() const { return size_; }  // when opened: a hint, the file may change
+  // When opened: a hint, the file may change.
+  uint64_t size() const { return size_; }
 
   // Up to `n` bytes; fewer only at the end of the file.
   size_t read(uint8_t* out, size_t n) {
@@ -180,7 +181,9 @@ class RegularFile {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& message) { throw InputError(name_, 0, message); }
+  [[noreturn]] void fail(const std::string& message) {
+    throw InputError(name_, 0, message);
+  }
   [[noreturn]] void fail_errno(const std::string& what) {
     throw InputError(name_, 0, what + " (" + std::strerror(errno) + ")");
   }
@@ -201,8 +204,8 @@ Buffer read_whole_file(const std::string& open_path, const std::string& name, ui
   RegularFile file(open_path, name);
   if (file.size() > max_bytes) {
     throw LimitError(name, 0,
-                     "file too large (" + std::to_string(file.size()) + " bytes, over the limit of " +
-                         std::to_string(max_bytes) + " bytes)");
+                     "file too large (" + std::to_string(file.size()) +
+                         " bytes, over the limit of " + std::to_string(max_bytes) + " bytes)");
   }
   Buffer bytes;
   bytes.reserve(static_cast<size_t>(file.size()) + 1);
@@ -240,23 +243,24 @@ std::string sandboxed_path(const std::string& path, const Limits& limits) {
   std::error_code ec;
   const fs::path root = resolve(limits.sandbox, ec);
   if (ec) {
-    throw LimitError(limits.sandbox, 0,
-                     "cannot resolve the sandbox folder (" + ec.message() + ")");
+    throw LimitError(limits.sandbox, 0, "cannot resolve the sandbox folder (" + ec.message() + ")");
   }
   const fs::path target = resolve(path, ec);
   if (ec) throw LimitError(path, 0, "cannot resolve the path (" + ec.message() + ")");
   // Component by component, so that "/a/bc" is not taken to be inside "/a/b".
   if (std::mismatch(root.begin(), root.end(), target.begin(), target.end()).first != root.end()) {
-    throw LimitError(path, 0,
-                     "outside the sandbox folder " + root.string() + " (resolves to " +
-                         target.string() + ")");
+    throw LimitError(
+        path, 0,
+        "outside the sandbox folder " + root.string() + " (resolves to " + target.string() + ")");
   }
   return target.string();
 }
 
 }  // namespace
 
-void check_sandbox(const std::string& path, const Limits& limits) { sandboxed_path(path, limits); }
+void check_sandbox(const std::string& path, const Limits& limits) {
+  sandboxed_path(path, limits);
+}
 
 std::vector<uint8_t> read_file(const std::string& path, uint64_t max_bytes) {
   return read_whole_file<std::vector<uint8_t>>(path, path, max_bytes);
@@ -327,7 +331,8 @@ Image8 load_image(const std::string& path, const Limits& limits, uint64_t max_te
     return decode_stb(bytes.data(), bytes.size(), path, limits, max_texels);
   }
   // TGA has no signature at the start (the TGA 2.0 footer is optional), so it goes by name.
-  if (lower_extension(path) == ".tga") return decode_tga(bytes.data(), bytes.size(), path, limits, max_texels);
+  if (lower_extension(path) == ".tga")
+    return decode_tga(bytes.data(), bytes.size(), path, limits, max_texels);
   throw InputError(path, 0, "unrecognised image format (not PNG, JPEG, BMP or .tga)");
 }
 

@@ -3,8 +3,6 @@
 // statement into ObjModel. Every malformed statement is an InputError naming FILE:LINE.
 #include "io/obj_loader.h"
 
-#include "io/image_io.h"
-
 #include <fmt/format.h>
 
 #include <charconv>
@@ -17,6 +15,8 @@
 #include <stdexcept>
 #include <string_view>
 #include <system_error>
+
+#include "io/image_io.h"
 
 namespace facet {
 namespace {

@@ -85,9 +85,15 @@ Image8 decode_png(const uint8_t* data, size_t size, const std::string& name, con
   spng_ihdr ihdr{};
   err = spng_get_ihdr(ctx.get(), &ihdr);
   if (err == SPNG_EUSER_WIDTH || err == SPNG_EUSER_HEIGHT) {
+    // spng fills in no header when it refuses one: the size is read from IHDR itself, which
+    // spng has found where PNG puts it (bytes 16..23).
+    auto be32 = [&](size_t at) {
+      return (uint32_t{data[at]} << 24) | (uint32_t{data[at + 1]} << 16) |
+             (uint32_t{data[at + 2]} << 8) | data[at + 3];
+    };
     throw LimitError(name, 0,
-                     "PNG is " + std::to_string(ihdr.width) + "x" + std::to_string(ihdr.height) +
-                         " or larger, over the texture limit of " +
+                     "PNG is " + std::to_string(be32(16)) + "x" + std::to_string(be32(20)) +
+                         ", over the texture limit of " +
                          std::to_string(limits.max_texture_dimension));
   }
   if (err) fail("cannot read the header", err);

@@ -40,7 +40,8 @@ uint64_t frame_bytes(const RenderOptions& o, const SceneData* scene) {
                    grid * sizeof(glm::vec3) + pixels * (4 + sizeof(float) + 3 * sizeof(float) + 16);
   if (scene && o.shadows == ShadowMode::kMap) {
     const uint64_t face = uint64_t(o.shadow_map_size) * uint64_t(o.shadow_map_size) * sizeof(float);
-    for (const Light& light : scene->lights) bytes += face * (light.type == LightType::kPoint ? 6 : 1);
+    for (const Light& light : scene->lights)
+      bytes += face * (light.type == LightType::kPoint ? 6 : 1);
   }
   return bytes;
 }

@@ -122,8 +122,7 @@ class TreeBuilder : public nlohmann::json_sax<nlohmann::json> {
   }
   JsonNode* place(JsonNode node, int line) {
     if (++values_ > kMaxJsonValues)
-      throw LimitError(file_, line,
-                       "more than " + std::to_string(kMaxJsonValues) + " JSON values");
+      throw LimitError(file_, line, "more than " + std::to_string(kMaxJsonValues) + " JSON values");
     node.line = line;
     if (stack_.empty()) {
       root = std::move(node);

@@ -64,12 +64,14 @@ int SceneBuilder::texture(const std::string& path, bool srgb) {
       // decoder refuses, from the header, an image that would not fit what is left.
       constexpr uint64_t kBytesPerTexelNumerator = sizeof(glm::vec4) * 4, kDenominator = 3;
       const uint64_t left = options_.limits.max_texture_bytes_total - texture_bytes_;
-      Image8 image = load_image(path, options_.limits, left / kBytesPerTexelNumerator * kDenominator);
-      uint64_t bytes = uint64_t(image.width) * image.height * kBytesPerTexelNumerator / kDenominator;
+      Image8 image =
+          load_image(path, options_.limits, left / kBytesPerTexelNumerator * kDenominator);
+      uint64_t bytes =
+          uint64_t(image.width) * image.height * kBytesPerTexelNumerator / kDenominator;
       if (bytes > left)
-        throw LimitError(path, 0, "decoded textures would exceed the limit of " +
-                                      std::to_string(options_.limits.max_texture_bytes_total) +
-                                      " bytes");
+        throw LimitError(path, 0,
+                         "decoded textures would exceed the limit of " +
+                             std::to_string(options_.limits.max_texture_bytes_total) + " bytes");
       texture_bytes_ += bytes;
       scene_.textures.push_back(texture_from_image(image, path, srgb));
       index = int(scene_.textures.size()) - 1;

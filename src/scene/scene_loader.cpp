@@ -358,9 +358,9 @@ void read_object(const SceneFileReader& r, const JsonNode& node, const std::stri
 
 void check_triangle_limit(const SceneData& scene, const std::string& file, const Limits& limits) {
   if (scene.triangle_count() > limits.max_triangles)
-    throw LimitError(file, 0, "the scene has " + std::to_string(scene.triangle_count()) +
-                                  " triangles, over the limit of " +
-                                  std::to_string(limits.max_triangles));
+    throw LimitError(file, 0,
+                     "the scene has " + std::to_string(scene.triangle_count()) +
+                         " triangles, over the limit of " + std::to_string(limits.max_triangles));
 }
 
 

@@ -23,13 +23,21 @@ ShadowFace face_looking(glm::vec3 eye, glm::vec3 forward, glm::vec3 up, const gl
 }
 
 // Depth of p in a face and its texel position (x right, y down, in texels); false when p is
-// outside the face's frustum depth range.
+// outside the face's frustum depth range, or so far off the map (or NaN: a broken coordinate)
+// that its texel would not fit an int — a point off the map is lit either way. x and y are
+// always set, to 0 when false.
 bool project(const ShadowFace& face, int size, glm::vec3 p, float& x, float& y, float& depth) {
+  x = y = 0.0f;
+  depth = 1.0f;
   glm::vec4 c = face.view_projection * glm::vec4(p, 1.0f);
   if (!(c.w > 0.0f)) return false;
   float inv_w = 1.0f / c.w;
-  x = (c.x * inv_w * 0.5f + 0.5f) * float(size);
-  y = (0.5f - c.y * inv_w * 0.5f) * float(size);
+  const float px = (c.x * inv_w * 0.5f + 0.5f) * float(size);
+  const float py = (0.5f - c.y * inv_w * 0.5f) * float(size);
+  constexpr float kFarOff = 1 << 30;  // texels; the map has at most 16384 on a side
+  if (!(std::abs(px) < kFarOff && std::abs(py) < kFarOff)) return false;
+  x = px;
+  y = py;
   depth = c.z * inv_w * 0.5f + 0.5f;
   return depth <= 1.0f;
 }

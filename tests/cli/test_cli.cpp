@@ -22,21 +22,14 @@
 #include <vector>
 
 #include "facet/facet.h"
+#include "cli/cli_process.h"
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-const char* const kFacet = FACET_BINARY_DIR "/facet";
-
-struct RunResult {
-  int exit_code = -1;  // 128 + signal when the process was killed
-  std::string out;
-  std::string err;
-  double wall_s = 0;
-  double cpu_s = 0;  // user + system time of the child: what a limit check costs, load or not
-};
+using facet::test::RunResult;
 
 std::string read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -101,44 +94,7 @@ class CliTest : public ::testing::Test {
 
   // Runs facet with `args` in the working folder; stdin is /dev/null.
   RunResult run(const std::vector<std::string>& args) const {
-    std::vector<std::string> strings = {kFacet};
-    strings.insert(strings.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (std::string& s : strings) argv.push_back(s.data());
-    argv.push_back(nullptr);
-    const std::string out_path = io_dir_ + "/stdout", err_path = io_dir_ + "/stderr";
-
-    auto start = std::chrono::steady_clock::now();
-    pid_t pid = fork();
-    if (pid == 0) {
-      // Only async-signal-safe calls between fork and exec.
-      int in = open("/dev/null", O_RDONLY);
-      int out = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (in < 0 || out < 0 || err < 0 || chdir(dir_.c_str()) != 0) _exit(126);
-      dup2(in, 0);
-      dup2(out, 1);
-      dup2(err, 2);
-      alarm(60);  // a hung facet fails the test instead of hanging the suite
-      execv(kFacet, argv.data());
-      _exit(127);
-    }
-    RunResult result;
-    if (pid < 0) {
-      ADD_FAILURE() << "fork failed: " << std::strerror(errno);
-      return result;
-    }
-    int status = 0;
-    struct rusage usage {};
-    while (wait4(pid, &status, 0, &usage) < 0 && errno == EINTR) {
-    }
-    result.cpu_s = double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-                   double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) * 1e-6;
-    result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    result.out = read_bytes(out_path);
-    result.err = read_bytes(err_path);
-    return result;
+    return facet::test::run_facet(args, dir_, io_dir_);
   }
 
   static std::string describe(const std::vector<std::string>& args, const RunResult& r) {
