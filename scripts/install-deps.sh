@@ -4,7 +4,7 @@
 # Needs root (or sudo) the first time; does nothing when everything is there.
 set -euo pipefail
 packages=(cmake ninja-build g++ pkg-config libglm-dev nlohmann-json3-dev libcli11-dev libfmt-dev
-          libspng-dev libstb-dev zlib1g-dev libgtest-dev libembree-dev libhwy-dev
+          libspng-dev libstb-dev zlib1g-dev libgtest-dev libbenchmark-dev libembree-dev libhwy-dev
           # facet view's SDL2 window (the viewer is left out without it)
           libsdl2-dev
           # tests/golden and tools/reference/compare.py (standard library only)
