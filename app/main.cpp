@@ -1,11 +1,12 @@
 // The facet command line (SPEC §2): render, view, info, bench. Built only on the public API.
 // Exit codes: 0 success; 2 bad usage or bad input ("error: FILE[:LINE]: ..."); 1 anything else.
+#include <fmt/core.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cinttypes>
 #include <cstdio>
 #include <filesystem>
-#include <fmt/core.h>
 #include <optional>
 #include <string>
 #include <system_error>
@@ -33,13 +34,15 @@ struct RenderFlags {
 };
 
 void add_render_flags(CLI::App& app, RenderFlags& f) {
-  app.add_option("INPUT", f.input, "scene (.json), model (.obj), or \"demo\" for the built-in scene")
+  app.add_option("INPUT", f.input,
+                 "scene (.json), model (.obj), or \"demo\" for the built-in scene")
       ->required();
   app.add_option("--size", f.size, "image size WxH");
   app.add_option("--msaa", f.msaa, "MSAA samples per pixel: 1, 2, 4 or 8");
   app.add_option("--ssaa", f.ssaa, "supersampling: N×N shaded samples per pixel");
   app.add_option("--filter", f.filter, "texture filter: nearest, bilinear, trilinear, anisotropic");
-  app.add_option("--anisotropy", f.anisotropy, "maximum anisotropy for the anisotropic filter (1..16)");
+  app.add_option("--anisotropy", f.anisotropy,
+                 "maximum anisotropy for the anisotropic filter (1..16)");
   app.add_option("--shadows", f.shadows, "shadows: off, map, ray");
   app.add_option("--shadow-map-size", f.shadow_map_size, "shadow map size in texels");
   app.add_option("--cull", f.cull, "face culling: back, front, none");
@@ -51,8 +54,9 @@ void add_render_flags(CLI::App& app, RenderFlags& f) {
   app.add_option("--fov", f.fov, "vertical field of view in degrees");
   app.add_option("--exposure", f.exposure, "exposure multiplier before the sRGB encode");
   app.add_flag("--strict", f.strict, "treat every warning as an error (exit 2)");
-  app.add_flag("--cache-shadows", f.cache_shadows,
-               "reuse shadow maps while lights and geometry stay put (bench: not rebuilt per frame)");
+  app.add_flag(
+      "--cache-shadows", f.cache_shadows,
+      "reuse shadow maps while lights and geometry stay put (bench: not rebuilt per frame)");
   app.add_option("--max-file-size", f.limits.max_file_bytes, "limit: bytes per input file")
       ->capture_default_str();
   app.add_option("--max-triangles", f.limits.max_triangles, "limit: triangles in the scene")
@@ -63,8 +67,7 @@ void add_render_flags(CLI::App& app, RenderFlags& f) {
   app.add_option("--max-texture-memory", f.limits.max_texture_bytes_total,
                  "limit: bytes of decoded textures in total")
       ->capture_default_str();
-  app.add_option("--max-image-size", f.limits.max_output_dimension,
-                 "limit: output width or height")
+  app.add_option("--max-image-size", f.limits.max_output_dimension, "limit: output width or height")
       ->capture_default_str();
   app.add_option("--max-samples", f.limits.max_samples_per_pixel,
                  "limit: samples per pixel (msaa × ssaa²)")
@@ -126,11 +129,12 @@ facet::Scene load_scene(const RenderFlags& f) {
   if (f.cache_shadows) o.cache_shadows = true;
   if (f.exposure) o.exposure = *f.exposure;
   if (f.filter)
-    o.filter = parse_choice<facet::TextureFilter>(
-        *f.filter, "--filter",
-        {{"nearest", facet::TextureFilter::kNearest}, {"bilinear", facet::TextureFilter::kBilinear},
-         {"trilinear", facet::TextureFilter::kTrilinear},
-         {"anisotropic", facet::TextureFilter::kAnisotropic}});
+    o.filter =
+        parse_choice<facet::TextureFilter>(*f.filter, "--filter",
+                                           {{"nearest", facet::TextureFilter::kNearest},
+                                            {"bilinear", facet::TextureFilter::kBilinear},
+                                            {"trilinear", facet::TextureFilter::kTrilinear},
+                                            {"anisotropic", facet::TextureFilter::kAnisotropic}});
   if (f.shadows)
     o.shadows = parse_choice<facet::ShadowMode>(*f.shadows, "--shadows",
                                                 {{"off", facet::ShadowMode::kOff},
@@ -162,8 +166,7 @@ std::string stats_json(const facet::FrameStats& s, uint64_t peak_rss_kb) {
       "\"peak_memory_bytes\":{}}}",
       s.vertex_ms, s.setup_ms, s.bin_ms, s.raster_ms, s.shade_ms, s.resolve_ms, s.shadow_ms,
       s.total_ms, s.triangles_in, s.triangles_after_cull, s.triangles_after_clip,
-      s.shadow_faces_drawn, s.threads,
-      peak_rss_kb * 1024);
+      s.shadow_faces_drawn, s.threads, peak_rss_kb * 1024);
 }
 
 uint64_t peak_rss_kb() {
@@ -189,7 +192,8 @@ int run_render(const RenderFlags& f, const std::string& output, const std::strin
   facet::Framebuffer frame;
   facet::FrameStats frame_stats = renderer.render(scene, frame);
   facet::write_png_rgba(output, frame.width, frame.height, frame.rgba8.data());
-  if (!depth.empty()) facet::write_float_file(depth, frame.width, frame.height, 1, frame.depth.data());
+  if (!depth.empty())
+    facet::write_float_file(depth, frame.width, frame.height, 1, frame.depth.data());
   if (!linear.empty())
     facet::write_float_file(linear, frame.width, frame.height, 3, frame.linear.data());
   if (stats) fmt::print("{}\n", stats_json(frame_stats, peak_rss_kb()));
@@ -308,13 +312,15 @@ int main(int argc, char** argv) {
   view_app->add_option("--hud", view.hud, "overlay with fps, stage times and settings: on, off")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
-  view_app->add_option("--frames", view.frames,
-                       "render this many frames, present each, then exit (0 = interactive)")
+  view_app
+      ->add_option("--frames", view.frames,
+                   "render this many frames, present each, then exit (0 = interactive)")
       ->capture_default_str();
   view_app->add_option("--screenshot", view.screenshot,
                        "with --frames: save the last presented frame (PNG)");
-  view_app->add_option("--hold-ms", view.hold_ms,
-                       "with --frames: keep the last frame on screen this long before exiting")
+  view_app
+      ->add_option("--hold-ms", view.hold_ms,
+                   "with --frames: keep the last frame on screen this long before exiting")
       ->capture_default_str();
 
   int frames = 10, warmup = 2;
@@ -342,10 +348,11 @@ int main(int argc, char** argv) {
 
   try {
     if (show_version) {
-      fmt::print("facet {} ({} build)\nSIMD: {} in use; compiled in: {}\n"
-                 "CUDA backend: not compiled in\n",
-                 facet::version(), facet::build_type(), facet::simd_target(),
-                 facet::simd_targets_compiled());
+      fmt::print(
+          "facet {} ({} build)\nSIMD: {} in use; compiled in: {}\n"
+          "CUDA backend: not compiled in\n",
+          facet::version(), facet::build_type(), facet::simd_target(),
+          facet::simd_targets_compiled());
       return 0;
     }
     if (render->parsed()) return run_render(render_flags, output, depth, linear, stats);

@@ -30,8 +30,8 @@ struct RandomTriangles {
   std::vector<SourceTriangle> sources;
 };
 
-RandomTriangles random_triangles(int count, int width, int height, float edge_pixels,
-                                 float x_lo, float x_hi, float y_lo, float y_hi, uint32_t seed) {
+RandomTriangles random_triangles(int count, int width, int height, float edge_pixels, float x_lo,
+                                 float x_hi, float y_lo, float y_hi, uint32_t seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> ux(x_lo, x_hi), uy(y_lo, y_hi), angle(0.0f, 6.2831853f),
       depth(-0.9f, 0.9f), jitter(0.8f, 1.2f);
@@ -86,8 +86,12 @@ void BM_Setup(benchmark::State& state) {
   state.counters["s/tri"] = benchmark::Counter(
       double(count), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_Setup)->ArgNames({"tris", "edge_px"})->Args({10000, 4})->Args({10000, 32})
-    ->Args({100000, 4})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Setup)
+    ->ArgNames({"tris", "edge_px"})
+    ->Args({10000, 4})
+    ->Args({10000, 32})
+    ->Args({100000, 4})
+    ->Unit(benchmark::kMicrosecond);
 
 // The binning that follows setup, for the same triangles.
 void BM_Bin(benchmark::State& state) {
@@ -131,8 +135,8 @@ void BM_RasterTile(benchmark::State& state) {
   visibility.triangle.resize(size_t(kTileSize) * kTileSize * samples);
   visibility.depth.resize(visibility.triangle.size());
   SceneData scene;
-  const AlphaTestInputs alpha{&scene, &in.vertices, &in.sources, &attributes,
-                              TextureFilter::kBilinear, 1};
+  const AlphaTestInputs alpha{
+      &scene, &in.vertices, &in.sources, &attributes, TextureFilter::kBilinear, 1};
   double area = 0;  // pixels covered, summed over triangles (overdraw included)
   for (const TriangleAttributes& a : attributes)
     area += double(a.area2) / 2.0 / double(kSubpixelScale) / double(kSubpixelScale);
@@ -144,8 +148,10 @@ void BM_RasterTile(benchmark::State& state) {
   state.counters["px/tri"] = area / double(std::max<size_t>(1, triangles.size()));
   state.counters["px"] = benchmark::Counter(area, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_RasterTile)->ArgNames({"edge_px", "samples"})
-    ->ArgsProduct({{2, 8, 24, 64}, {1, 4}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RasterTile)
+    ->ArgNames({"edge_px", "samples"})
+    ->ArgsProduct({{2, 8, 24, 64}, {1, 4}})
+    ->Unit(benchmark::kMicrosecond);
 
 // ---- sampling -------------------------------------------------------------------------------
 
@@ -212,9 +218,8 @@ BENCHMARK(BM_SampleTrilinear)->ArgNames({"coherent"})->Arg(0)->Arg(1);
 void BM_SampleTextureTrilinear(benchmark::State& state) {
   const Texture& t = test_texture();
   const UvGradient g{{8.0f / 1024.0f, 0.0f}, {0.0f, 1.0f / 1024.0f}};
-  run_sampling(state, [&](glm::vec2 uv) {
-    return sample_texture(t, uv, g, TextureFilter::kTrilinear, 1);
-  });
+  run_sampling(
+      state, [&](glm::vec2 uv) { return sample_texture(t, uv, g, TextureFilter::kTrilinear, 1); });
 }
 BENCHMARK(BM_SampleTextureTrilinear)->ArgNames({"coherent"})->Arg(0)->Arg(1);
 

@@ -21,12 +21,22 @@ Scene Scene::load(const std::string& path, const LoadOptions& options) {
   throw InputError(path, 0, "unknown input type (expected a .json scene or an .obj model)");
 }
 
-Scene Scene::demo(const LoadOptions& options) { return Scene(make_demo_scene(options)); }
+Scene Scene::demo(const LoadOptions& options) {
+  return Scene(make_demo_scene(options));
+}
 
-Camera& Scene::camera() { return data_->camera; }
-const Camera& Scene::camera() const { return data_->camera; }
-RenderOptions& Scene::options() { return data_->options; }
-const RenderOptions& Scene::options() const { return data_->options; }
+Camera& Scene::camera() {
+  return data_->camera;
+}
+const Camera& Scene::camera() const {
+  return data_->camera;
+}
+RenderOptions& Scene::options() {
+  return data_->options;
+}
+const RenderOptions& Scene::options() const {
+  return data_->options;
+}
 
 SceneInfo Scene::info() const {
   SceneInfo info;
@@ -56,9 +66,17 @@ FrameStats Renderer::render(const Scene& scene, Framebuffer& out) {
   return state_->frame.render(scene.data(), scene.camera(), scene.options(), out);
 }
 
-const char* version() { return FACET_VERSION; }
-const char* simd_target() { return simd_target_name(); }
-const char* simd_targets_compiled() { return simd_compiled_targets(); }
-const char* build_type() { return FACET_BUILD_TYPE; }
+const char* version() {
+  return FACET_VERSION;
+}
+const char* simd_target() {
+  return simd_target_name();
+}
+const char* simd_targets_compiled() {
+  return simd_compiled_targets();
+}
+const char* build_type() {
+  return FACET_BUILD_TYPE;
+}
 
 }  // namespace facet

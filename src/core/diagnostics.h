@@ -3,9 +3,10 @@
 //   warning: FILE[:LINE]: what is wrong      (exit code 0, or 2 with --strict)
 #pragma once
 
-#include "facet/facet.h"
 #include <string>
 #include <vector>
+
+#include "facet/facet.h"
 
 namespace facet {
 

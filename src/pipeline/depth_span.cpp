@@ -1,10 +1,10 @@
 // Highway's foreach_target re-includes this file once per SIMD target (HWY_TARGET_INCLUDE).
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "pipeline/depth_span.cpp"
+#include "pipeline/depth_span.h"
+
 #include <hwy/foreach_target.h>  // must come before highway.h
 #include <hwy/highway.h>
-
-#include "pipeline/depth_span.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace facet {
@@ -16,12 +16,15 @@ namespace hn = hwy::HWY_NAMESPACE;
 template <class DF, class DI>
 HWY_INLINE hn::Vec<DF> span_depth(DF df, DI di, float z_row, float dz_dx, int32_t first_offset,
                                   float depth_offset, int j) {
-  const auto offsets = hn::Add(hn::Set(di, first_offset + 256 * j), hn::ShiftLeft<8>(hn::Iota(di, 0)));
-  const auto z = hn::Add(hn::Set(df, z_row), hn::Mul(hn::Set(df, dz_dx), hn::ConvertTo(df, offsets)));
+  const auto offsets =
+      hn::Add(hn::Set(di, first_offset + 256 * j), hn::ShiftLeft<8>(hn::Iota(di, 0)));
+  const auto z =
+      hn::Add(hn::Set(df, z_row), hn::Mul(hn::Set(df, dz_dx), hn::ConvertTo(df, offsets)));
   return hn::Add(z, hn::Set(df, depth_offset));
 }
 
-inline float scalar_depth(float z_row, float dz_dx, int32_t first_offset, float depth_offset, int j) {
+inline float scalar_depth(float z_row, float dz_dx, int32_t first_offset, float depth_offset,
+                          int j) {
   return (z_row + dz_dx * float(first_offset + 256 * j)) + depth_offset;
 }
 
@@ -66,7 +69,9 @@ void DepthMinSpan(float z_row, float dz_dx, int32_t first_offset, float depth_of
   }
 }
 
-const char* TargetName() { return hwy::TargetName(HWY_TARGET); }
+const char* TargetName() {
+  return hwy::TargetName(HWY_TARGET);
+}
 
 }  // namespace HWY_NAMESPACE
 }  // namespace facet
@@ -83,7 +88,8 @@ HWY_EXPORT(TargetName);
 
 void depth_test_span(float z_row, float dz_dx, int32_t first_offset, float depth_offset, int count,
                      float* depths, uint32_t* ids, uint32_t id) {
-  HWY_DYNAMIC_DISPATCH(DepthTestSpan)(z_row, dz_dx, first_offset, depth_offset, count, depths, ids, id);
+  HWY_DYNAMIC_DISPATCH(DepthTestSpan)
+  (z_row, dz_dx, first_offset, depth_offset, count, depths, ids, id);
 }
 
 void depth_min_span(float z_row, float dz_dx, int32_t first_offset, float depth_offset, int count,
@@ -91,7 +97,9 @@ void depth_min_span(float z_row, float dz_dx, int32_t first_offset, float depth_
   HWY_DYNAMIC_DISPATCH(DepthMinSpan)(z_row, dz_dx, first_offset, depth_offset, count, depths);
 }
 
-const char* simd_target_name() { return HWY_DYNAMIC_DISPATCH(TargetName)(); }
+const char* simd_target_name() {
+  return HWY_DYNAMIC_DISPATCH(TargetName)();
+}
 
 const char* simd_compiled_targets() {
   static const std::string names = [] {

@@ -4,14 +4,14 @@
 // submission order, so the image is the same for every thread count.
 #include "pipeline/frame.h"
 
-#include "parallel/parallel_for.h"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 #include <string>
 #include <thread>
+
+#include "parallel/parallel_for.h"
 
 namespace facet {
 namespace {
@@ -22,7 +22,9 @@ double elapsed_ms(Clock::time_point since) {
   return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
 }
 
-glm::vec3 to_vec3(const Vec3& v) { return {v[0], v[1], v[2]}; }
+glm::vec3 to_vec3(const Vec3& v) {
+  return {v[0], v[1], v[2]};
+}
 
 int worker_count(int requested) {
   if (requested > 0) return requested;
@@ -64,11 +66,13 @@ void validate_options(const RenderOptions& o, const Limits& limits, const SceneD
     fail("the supersampled image would be over " + std::to_string(limits.max_output_dimension) +
          " pixels on a side");
   if (o.anisotropy < 1 || o.anisotropy > 16) fail("anisotropy must be in 1..16");
-  if (o.seed_method && (o.msaa != 1 || o.ssaa != 1)) fail("the seed method has one sample per pixel");
+  if (o.seed_method && (o.msaa != 1 || o.ssaa != 1))
+    fail("the seed method has one sample per pixel");
   if (o.threads < 0 || o.threads > 1024) fail("threads must be in 0..1024 (0 = all cores)");
   if (o.shadows == ShadowMode::kRay && !kRayShadowsAvailable)
     fail("ray shadows need Embree, which this build lacks");
-  if (o.shadow_map_size < 16 || o.shadow_map_size > 16384) fail("shadow map size must be in 16..16384");
+  if (o.shadow_map_size < 16 || o.shadow_map_size > 16384)
+    fail("shadow map size must be in 16..16384");
   if (!(o.exposure >= 0.0f) || !std::isfinite(o.exposure)) fail("exposure must be finite and >= 0");
   // Sizes are in range here, so the estimate cannot overflow.
   if (const uint64_t bytes = frame_bytes(o, scene); bytes > limits.max_frame_bytes)
@@ -118,7 +122,8 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
     if (!options.cache_shadows || !(key == shadow_key_)) {
       run_shadow_maps(scene, options, stats.threads, shadow_work_, shadow_maps_);
       shadow_key_ = std::move(key);
-      for (const ShadowMap& map : shadow_maps_.maps) stats.shadow_faces_drawn += int(map.faces.size());
+      for (const ShadowMap& map : shadow_maps_.maps)
+        stats.shadow_faces_drawn += int(map.faces.size());
     }
     shadow_source = &shadow_maps_;
   } else if (shadows) {
@@ -154,8 +159,8 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
 
   const int tiles = bins_.tiles_x * bins_.tiles_y;
   t = Clock::now();
-  const AlphaTestInputs alpha{&scene, &vertices_, &sources_, &attributes_, options.filter,
-                               options.anisotropy};
+  const AlphaTestInputs alpha{&scene,       &vertices_,     &sources_,
+                              &attributes_, options.filter, options.anisotropy};
   if (options.seed_method) {
     parallel_for(tiles, stats.threads, [&](int tile) {
       run_raster_tile_every_triangle(tile, bins_, triangles_, visibility_);
@@ -166,10 +171,10 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
   }
   stats.raster_ms = elapsed_ms(t);
 
-  ShadeInputs inputs{&scene,        &view,          &vertices_,       &sources_,
-                     &triangles_,   &attributes_,   &visibility_,     options.filter,
-                     options.anisotropy,
-                     to_vec3(options.background), shadow_source};
+  ShadeInputs inputs{
+      &scene,       &view,        &vertices_,     &sources_,          &triangles_,
+      &attributes_, &visibility_, options.filter, options.anisotropy, to_vec3(options.background),
+      shadow_source};
   t = Clock::now();
   parallel_for(tiles, stats.threads,
                [&](int tile) { run_shade_tile(tile, bins_, inputs, linear_); });

@@ -30,9 +30,9 @@ constexpr uint32_t kNoTriangle = 0xFFFFFFFFu;
 
 // Per-vertex outputs of the vertex stage, for every object's vertices in scene order.
 struct VertexBuffer {
-  std::vector<glm::vec4> clip;    // P · V · M · position
-  std::vector<glm::vec3> world;   // M · position
-  std::vector<glm::vec3> normal;  // inverse-transpose(M) · normal, normalised
+  std::vector<glm::vec4> clip;     // P · V · M · position
+  std::vector<glm::vec3> world;    // M · position
+  std::vector<glm::vec3> normal;   // inverse-transpose(M) · normal, normalised
   std::vector<glm::vec4> tangent;  // M · tangent, normalised; w: handedness (flipped if mirrored)
   std::vector<glm::vec2> uv;
 };

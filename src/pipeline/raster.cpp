@@ -18,9 +18,9 @@ bool alpha_passes(const AlphaTestInputs& in, uint32_t id, const TriangleSetup& t
   const SourceTriangle& source = (*in.sources)[attributes.source];
   const PixelBarycentrics pb = interpolate_pixel(t, attributes, x, y);
   const glm::vec2 uv = interpolate_vertex(in.vertices->uv, source, pb.b);
-  const float alpha = material_alpha(in.scene->materials[source.material], in.scene->textures, uv,
-                                     uv_gradient(*in.vertices, source, pb), in.filter,
-                                     in.anisotropy);
+  const float alpha =
+      material_alpha(in.scene->materials[source.material], in.scene->textures, uv,
+                     uv_gradient(*in.vertices, source, pb), in.filter, in.anisotropy);
   return alpha >= 0.5f;
 }
 
@@ -35,8 +35,8 @@ void rasterize_tile_triangle(uint32_t id, const TriangleSetup& t, int x0, int y0
         t, x0, y0, x1, y1, pattern, [&](int x, int y) { return alpha_passes(alpha, id, t, x, y); },
         depth_test);
   } else {
-    rasterize_triangle(t, x0, y0, x1, y1, pattern, [](int, int) { return true; }, depth_test,
-                       depth_span);
+    rasterize_triangle(
+        t, x0, y0, x1, y1, pattern, [](int, int) { return true; }, depth_test, depth_span);
   }
 }
 
@@ -51,10 +51,14 @@ const SamplePattern& sample_pattern(int samples) {
       {8, {{1, -3}, {-1, 3}, {5, 1}, {-3, -5}, {-5, 5}, {-7, -1}, {3, 7}, {7, -7}}},
   };
   switch (samples) {
-    case 2: return patterns[1];
-    case 4: return patterns[2];
-    case 8: return patterns[3];
-    default: return patterns[0];
+    case 2:
+      return patterns[1];
+    case 4:
+      return patterns[2];
+    case 8:
+      return patterns[3];
+    default:
+      return patterns[0];
   }
 }
 
@@ -115,7 +119,8 @@ void run_raster_tile_every_triangle(int tile, const TileBins& bins,
                                     const std::vector<TriangleSetup>& triangles,
                                     VisibilityBuffer& visibility) {
   const int x0 = (tile % bins.tiles_x) * kTileSize, y0 = (tile / bins.tiles_x) * kTileSize;
-  const int x1 = std::min(x0 + kTileSize, visibility.width), y1 = std::min(y0 + kTileSize, visibility.height);
+  const int x1 = std::min(x0 + kTileSize, visibility.width),
+            y1 = std::min(y0 + kTileSize, visibility.height);
   for (int y = y0; y < y1; ++y) {
     for (int x = x0; x < x1; ++x) {
       const int64_t px = int64_t(x) * kSubpixelScale + kSubpixelScale / 2;

@@ -90,8 +90,8 @@ inline void rasterize_triangle(const TriangleSetup& t, int x0, int y0, int x1, i
             t.z_ref + t.dz_dy * float(cy - y_ref + int64_t(y - y0) * kSubpixelScale);
         if constexpr (kSpans) {
           if (inside && samples == 1) {
-            span(bx, bx1, y, z_row,
-                 int32_t(cx - x_ref + int64_t(bx - x0) * kSubpixelScale), depth_offset[0]);
+            span(bx, bx1, y, z_row, int32_t(cx - x_ref + int64_t(bx - x0) * kSubpixelScale),
+                 depth_offset[0]);
             continue;
           }
         }
@@ -107,8 +107,7 @@ inline void rasterize_triangle(const TriangleSetup& t, int x0, int y0, int x1, i
             }
           }
           if (mask && pixel_passes(x, y)) {
-            const float z =
-                z_row + t.dz_dx * float(cx - x_ref + int64_t(x - x0) * kSubpixelScale);
+            const float z = z_row + t.dz_dx * float(cx - x_ref + int64_t(x - x0) * kSubpixelScale);
             for (int s = 0; s < samples; ++s)
               if (mask & (1u << s)) visit(x, y, s, z + depth_offset[s]);
           }
@@ -125,7 +124,8 @@ inline void rasterize_triangle(const TriangleSetup& t, int x0, int y0, int x1, i
 template <typename Visit>
 inline void rasterize_triangle(const TriangleSetup& t, int x0, int y0, int x1, int y1,
                                const SamplePattern& pattern, Visit&& visit) {
-  rasterize_triangle(t, x0, y0, x1, y1, pattern, [](int, int) { return true; }, visit);
+  rasterize_triangle(
+      t, x0, y0, x1, y1, pattern, [](int, int) { return true; }, visit);
 }
 
 }  // namespace facet

@@ -54,8 +54,8 @@ void prepare_framebuffer(int width, int height, bool keep_linear, Framebuffer& o
   out.linear.resize(keep_linear ? size_t(width) * height * 3 : 0);
 }
 
-void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& visibility,
-                 int ssaa, float exposure, int row_begin, int row_end, Framebuffer& out) {
+void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& visibility, int ssaa,
+                 float exposure, int row_begin, int row_end, Framebuffer& out) {
   const int width = out.width;
   const int samples = visibility.samples;
   const float weight = 1.0f / float(ssaa * ssaa);

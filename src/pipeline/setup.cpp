@@ -55,8 +55,8 @@ struct ScreenVertex {
   glm::vec3 bary;
 };
 
-// Builds the TriangleSetup and TriangleAttributes of one snapped, non-degenerate, already oriented (area2 > 0) piece.
-// Returns false when it covers no pixel of the image.
+// Builds the TriangleSetup and TriangleAttributes of one snapped, non-degenerate, already oriented
+// (area2 > 0) piece. Returns false when it covers no pixel of the image.
 bool build_setup(const ScreenVertex v[3], int64_t area2, const FrameView& view, uint32_t source,
                  bool back_facing, bool alpha_tested, TriangleSetup& out,
                  TriangleAttributes& attributes) {
@@ -98,8 +98,8 @@ bool build_setup(const ScreenVertex v[3], int64_t area2, const FrameView& view, 
   out.dz_dx = float(dz_dx / double(area2));
   out.dz_dy = float(dz_dy / double(area2));
   double max_slope = std::max(std::abs(dz_dx), std::abs(dz_dy)) / double(area2) * kSubpixelScale;
-  out.z_ref = float(z_ref / double(area2) + view.depth_bias_constant +
-                    view.depth_bias_slope * max_slope);
+  out.z_ref =
+      float(z_ref / double(area2) + view.depth_bias_constant + view.depth_bias_slope * max_slope);
   attributes.area2 = area2;
   for (int k = 0; k < 3; ++k) {
     attributes.inv_w[k] = v[k].inv_w;
@@ -112,12 +112,13 @@ bool build_setup(const ScreenVertex v[3], int64_t area2, const FrameView& view, 
 
 SetupCounts setup_range(const VertexBuffer& vertices, const std::vector<SourceTriangle>& triangles,
                         const FrameView& view, uint32_t begin, uint32_t end,
-                        std::vector<TriangleSetup>& out, std::vector<TriangleAttributes>& out_attributes) {
+                        std::vector<TriangleSetup>& out,
+                        std::vector<TriangleAttributes>& out_attributes) {
   out.clear();
   out_attributes.clear();
   SetupCounts counts;
-  const glm::vec4 frustum[6] = {{1, 0, 0, 1}, {-1, 0, 0, 1}, {0, 1, 0, 1},
-                                {0, -1, 0, 1}, {0, 0, 1, 1}, {0, 0, -1, 1}};
+  const glm::vec4 frustum[6] = {{1, 0, 0, 1},  {-1, 0, 0, 1}, {0, 1, 0, 1},
+                                {0, -1, 0, 1}, {0, 0, 1, 1},  {0, 0, -1, 1}};
   // The guard band as clip planes: x_ndc within ±(1 + 2G/W) keeps x within G pixels of the
   // image.
   float gx = 1.0f + 2.0f * kGuardBandPixels / float(view.width);
@@ -208,7 +209,8 @@ SetupCounts setup_range(const VertexBuffer& vertices, const std::vector<SourceTr
 
 SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTriangle>& triangles,
                       const FrameView& view, int threads, SetupChunks& chunks,
-                      std::vector<TriangleSetup>& out, std::vector<TriangleAttributes>& attributes) {
+                      std::vector<TriangleSetup>& out,
+                      std::vector<TriangleAttributes>& attributes) {
   constexpr uint32_t kChunk = 8192;
   const int count = int((triangles.size() + kChunk - 1) / kChunk);
   if (int(chunks.pieces.size()) < count) {

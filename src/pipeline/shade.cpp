@@ -24,8 +24,8 @@ glm::vec3 shade_pixel(const ShadeInputs& in, uint32_t id, int x, int y) {
   const UvGradient gradient = uv_gradient(v, source, pb);
 
   const Material& material = in.scene->materials[source.material];
-  SurfaceSample surface = evaluate_material(material, in.scene->textures, uv, gradient, in.filter,
-                                            in.anisotropy);
+  SurfaceSample surface =
+      evaluate_material(material, in.scene->textures, uv, gradient, in.filter, in.anisotropy);
   surface.position = position;
   float length = glm::length(normal);
   surface.normal = length > 0.0f ? normal / length : glm::vec3(0.0f, 1.0f, 0.0f);

@@ -11,8 +11,8 @@ void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int t
                      ShadowWork& work, ShadowMapSet& set) {
   const int size = options.shadow_map_size;
   // Alpha-tested surfaces cut their shadows too (SPEC §4), sampled as the image samples them.
-  const AlphaTestInputs alpha{&scene, &work.vertices, &work.sources, &work.attributes,
-                              options.filter, options.anisotropy};
+  const AlphaTestInputs alpha{&scene,           &work.vertices, &work.sources,
+                              &work.attributes, options.filter, options.anisotropy};
   glm::vec3 lo, hi;
   scene.world_bounds(lo, hi);
   set.maps.resize(scene.lights.size());

@@ -121,7 +121,7 @@ ShadowMapKey shadow_map_key(const SceneData& scene, const RenderOptions& options
 // covered depth per output pixel, for output rows [row_begin, row_end) of a framebuffer that
 // prepare_framebuffer sized.
 void prepare_framebuffer(int width, int height, bool keep_linear, Framebuffer& out);
-void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& visibility,
-                 int ssaa, float exposure, int row_begin, int row_end, Framebuffer& out);
+void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& visibility, int ssaa,
+                 float exposure, int row_begin, int row_end, Framebuffer& out);
 
 }  // namespace facet

@@ -75,7 +75,8 @@ void run_vertex(const SceneData& scene, const FrameView& view, int threads, Vert
     if (!block.vertices) {
       for (size_t i = block.begin; i < block.end; ++i) {
         SourceTriangle& tri = triangles[block.triangle_base + i];
-        for (int k = 0; k < 3; ++k) tri.v[k] = uint32_t(block.vertex_base + mesh.indices[i * 3 + k]);
+        for (int k = 0; k < 3; ++k)
+          tri.v[k] = uint32_t(block.vertex_base + mesh.indices[i * 3 + k]);
         tri.material = uint32_t(object.materials[mesh.triangle_material[i]]);
         tri.mirrored = mirrored;
         tri.alpha_tested = scene.materials[tri.material].alpha_tested();

@@ -11,6 +11,8 @@
 
 namespace hwy {
 
-int64_t SupportedTargets() { return HWY_STATIC_TARGET; }
+int64_t SupportedTargets() {
+  return HWY_STATIC_TARGET;
+}
 
 }  // namespace hwy

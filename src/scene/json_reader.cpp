@@ -153,12 +153,18 @@ class TreeBuilder : public nlohmann::json_sax<nlohmann::json> {
 
 const char* json_kind_name(JsonNode::Kind kind) {
   switch (kind) {
-    case JsonNode::Kind::kNull: return "null";
-    case JsonNode::Kind::kBool: return "a boolean";
-    case JsonNode::Kind::kNumber: return "a number";
-    case JsonNode::Kind::kString: return "a string";
-    case JsonNode::Kind::kArray: return "an array";
-    case JsonNode::Kind::kObject: return "an object";
+    case JsonNode::Kind::kNull:
+      return "null";
+    case JsonNode::Kind::kBool:
+      return "a boolean";
+    case JsonNode::Kind::kNumber:
+      return "a number";
+    case JsonNode::Kind::kString:
+      return "a string";
+    case JsonNode::Kind::kArray:
+      return "an array";
+    case JsonNode::Kind::kObject:
+      return "an object";
   }
   return "?";
 }

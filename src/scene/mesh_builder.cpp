@@ -68,7 +68,8 @@ void finish_mesh(MeshGeometry& mesh) {
   std::vector<glm::vec3> b_sum(mesh.positions.size(), glm::vec3(0.0f));
   for (size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
     uint32_t a = mesh.indices[i], b = mesh.indices[i + 1], c = mesh.indices[i + 2];
-    glm::vec3 e1 = mesh.positions[b] - mesh.positions[a], e2 = mesh.positions[c] - mesh.positions[a];
+    glm::vec3 e1 = mesh.positions[b] - mesh.positions[a],
+              e2 = mesh.positions[c] - mesh.positions[a];
     glm::vec2 d1 = mesh.uvs[b] - mesh.uvs[a], d2 = mesh.uvs[c] - mesh.uvs[a];
     float det = d1.x * d2.y - d2.x * d1.y;
     if (det == 0.0f) continue;  // no UV parameterisation here
@@ -112,8 +113,8 @@ MeshGeometry build_mesh(const ObjModel& model, NormalsMode mode) {
   VertexWelder welder(mesh);
   for (size_t t = 0; t < triangles; ++t) {
     const ObjCorner* c = &model.corners[t * 3];
-    bool file_normals = mode == NormalsMode::kFile && c[0].normal >= 0 && c[1].normal >= 0 &&
-                        c[2].normal >= 0;
+    bool file_normals =
+        mode == NormalsMode::kFile && c[0].normal >= 0 && c[1].normal >= 0 && c[2].normal >= 0;
     glm::vec3 flat = safe_normalize(face_cross(model, t));
     for (int k = 0; k < 3; ++k) {
       glm::vec2 uv = c[k].uv >= 0 ? model.uvs[c[k].uv] : glm::vec2(0.0f);

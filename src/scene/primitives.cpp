@@ -29,8 +29,8 @@ MeshGeometry grid_surface(int rows, int cols, const std::function<SurfacePoint(i
     }
   }
   auto emit = [&](uint32_t a, uint32_t b, uint32_t c) {
-    glm::vec3 face = glm::cross(mesh.positions[b] - mesh.positions[a],
-                                mesh.positions[c] - mesh.positions[a]);
+    glm::vec3 face =
+        glm::cross(mesh.positions[b] - mesh.positions[a], mesh.positions[c] - mesh.positions[a]);
     glm::vec3 normal = mesh.normals[a] + mesh.normals[b] + mesh.normals[c];
     if (glm::dot(face, normal) < 0.0f) std::swap(b, c);
     mesh.indices.insert(mesh.indices.end(), {a, b, c});
@@ -91,7 +91,8 @@ MeshGeometry make_sphere(float radius, int segments, int rings) {
     float theta = kPi * float(i) / float(rings);  // 0 at the north pole
     float phi = 2.0f * kPi * float(j) / float(segments);
     glm::vec3 n{std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi)};
-    return SurfacePoint{radius * n, n, {float(j) / float(segments), 1.0f - float(i) / float(rings)}};
+    return SurfacePoint{
+        radius * n, n, {float(j) / float(segments), 1.0f - float(i) / float(rings)}};
   });
 }
 
@@ -101,7 +102,8 @@ MeshGeometry make_torus(float radius, float tube, int segments, int rings) {
     float v = 2.0f * kPi * float(i) / float(rings);     // around the tube
     glm::vec3 n{std::cos(v) * std::cos(u), std::sin(v), -std::cos(v) * std::sin(u)};
     glm::vec3 centre{radius * std::cos(u), 0.0f, -radius * std::sin(u)};
-    return SurfacePoint{centre + tube * n, n, {float(j) / float(segments), float(i) / float(rings)}};
+    return SurfacePoint{
+        centre + tube * n, n, {float(j) / float(segments), float(i) / float(rings)}};
   });
 }
 

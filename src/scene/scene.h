@@ -77,8 +77,8 @@ struct Light {
   glm::vec3 position{0.0f};
   glm::vec3 direction{0.0f, -1.0f, 0.0f};  // normalised; the way the light travels
   glm::vec3 color{1.0f};
-  float power = 0.0f;       // point and spot: flux of the (uncut) point light
-  float irradiance = 0.0f;  // directional
+  float power = 0.0f;                        // point and spot: flux of the (uncut) point light
+  float irradiance = 0.0f;                   // directional
   float cos_inner = 1.0f, cos_outer = 1.0f;  // spot: cosines of the half-angles
 };
 

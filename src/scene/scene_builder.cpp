@@ -37,10 +37,17 @@ Texture texture_from_image(const Image8& image, const std::string& path, bool sr
     for (int x = 0; x < image.width; ++x) {
       const uint8_t* p = row + size_t(x) * image.channels;
       switch (image.channels) {
-        case 1: out[x] = glm::vec4(glm::vec3(colour(p[0])), 1.0f); break;
-        case 2: out[x] = glm::vec4(glm::vec3(colour(p[0])), p[1] / 255.0f); break;
-        case 3: out[x] = glm::vec4(colour(p[0]), colour(p[1]), colour(p[2]), 1.0f); break;
-        default: out[x] = glm::vec4(colour(p[0]), colour(p[1]), colour(p[2]), p[3] / 255.0f);
+        case 1:
+          out[x] = glm::vec4(glm::vec3(colour(p[0])), 1.0f);
+          break;
+        case 2:
+          out[x] = glm::vec4(glm::vec3(colour(p[0])), p[1] / 255.0f);
+          break;
+        case 3:
+          out[x] = glm::vec4(colour(p[0]), colour(p[1]), colour(p[2]), 1.0f);
+          break;
+        default:
+          out[x] = glm::vec4(colour(p[0]), colour(p[1]), colour(p[2]), p[3] / 255.0f);
       }
     }
   }

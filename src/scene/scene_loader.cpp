@@ -57,8 +57,7 @@ class SceneFileReader {
     const JsonNode* node = find(object, key);
     if (!node) return fallback;
     double value = number(*node, key);
-    if (value < lo || value > hi)
-      fail(*node, fmt_range(key, lo, hi));
+    if (value < lo || value > hi) fail(*node, fmt_range(key, lo, hi));
     return float(value);
   }
 
@@ -94,7 +93,8 @@ class SceneFileReader {
     const JsonNode* node = find(object, key);
     if (!node) return fallback;
     if (node->kind == Kind::kNumber) return glm::vec3(float(number(*node, key)));
-    if (node->kind != Kind::kArray) fail(*node, "\"" + std::string(key) + "\" must be a number or an array of 3 numbers");
+    if (node->kind != Kind::kArray)
+      fail(*node, "\"" + std::string(key) + "\" must be a number or an array of 3 numbers");
     return vec3(*node, key);
   }
 
@@ -116,8 +116,8 @@ class SceneFileReader {
       if (node->string == name) return value;
       list += std::string(list.empty() ? "" : ", ") + name;
     }
-    fail(*node, "\"" + std::string(key) + "\" must be one of " + list + ", not \"" +
-                    node->string + "\"");
+    fail(*node,
+         "\"" + std::string(key) + "\" must be one of " + list + ", not \"" + node->string + "\"");
   }
 
   bool boolean(const JsonNode& object, const char* key, bool fallback) const {
@@ -184,14 +184,15 @@ void read_render(const SceneFileReader& r, const JsonNode& node, RenderOptions& 
                              {"trilinear", TextureFilter::kTrilinear},
                              {"anisotropic", TextureFilter::kAnisotropic}});
   options.anisotropy = r.integer(node, "anisotropy", options.anisotropy, 1, 16);
-  options.shadows = r.choice(node, "shadows", options.shadows,
-                             {{"off", ShadowMode::kOff}, {"map", ShadowMode::kMap},
-                              {"ray", ShadowMode::kRay}});
+  options.shadows =
+      r.choice(node, "shadows", options.shadows,
+               {{"off", ShadowMode::kOff}, {"map", ShadowMode::kMap}, {"ray", ShadowMode::kRay}});
   options.shadow_map_size = r.integer(node, "shadow_map_size", options.shadow_map_size, 16, 16384);
-  options.cull = r.choice(node, "cull", options.cull,
-                          {{"back", CullMode::kBack}, {"front", CullMode::kFront},
-                           {"none", CullMode::kNone}});
-  std::string backend = r.choice<std::string>(node, "backend", "cpu", {{"cpu", "cpu"}, {"cuda", "cuda"}});
+  options.cull =
+      r.choice(node, "cull", options.cull,
+               {{"back", CullMode::kBack}, {"front", CullMode::kFront}, {"none", CullMode::kNone}});
+  std::string backend =
+      r.choice<std::string>(node, "backend", "cpu", {{"cpu", "cpu"}, {"cuda", "cuda"}});
   if (backend == "cuda")
     r.fail(*SceneFileReader::find(node, "backend"),
            "the CUDA backend is not compiled into this build of facet");
@@ -203,7 +204,8 @@ Light read_light(const SceneFileReader& r, const JsonNode& node) {
   r.expect_kind(node, Kind::kObject, "a light");
   Light light;
   light.type = r.choice(node, "type", LightType::kPoint,
-                        {{"point", LightType::kPoint}, {"spot", LightType::kSpot},
+                        {{"point", LightType::kPoint},
+                         {"spot", LightType::kSpot},
                          {"directional", LightType::kDirectional}});
   if (!SceneFileReader::find(node, "type")) r.fail(node, "a light needs a \"type\"");
   light.color = r.vec3(node, "color", glm::vec3(1.0f));
@@ -219,8 +221,9 @@ Light read_light(const SceneFileReader& r, const JsonNode& node) {
       light.power = r.number(node, "power", 100.0f, 0.0f, kHuge);
       break;
     case LightType::kSpot: {
-      r.expect_keys(node, "a spot light", {"type", "position", "direction", "color", "power",
-                                           "inner_angle", "outer_angle"});
+      r.expect_keys(
+          node, "a spot light",
+          {"type", "position", "direction", "color", "power", "inner_angle", "outer_angle"});
       light.position = r.vec3(node, "position", glm::vec3(0.0f));
       light.direction = direction("direction");
       light.power = r.number(node, "power", 100.0f, 0.0f, kHuge);
@@ -277,8 +280,8 @@ glm::mat4 model_matrix(glm::vec3 translate, glm::vec3 rotate_degrees, glm::vec3 
 void read_object(const SceneFileReader& r, const JsonNode& node, const std::string& folder,
                  SceneBuilder& builder, SceneData& scene) {
   r.expect_keys(node, "an object",
-                {"mesh", "primitive", "translate", "rotate", "scale", "normals", "material",
-                 "size", "uv_scale", "radius", "tube", "segments", "rings"});
+                {"mesh", "primitive", "translate", "rotate", "scale", "normals", "material", "size",
+                 "uv_scale", "radius", "tube", "segments", "rings"});
   const JsonNode* mesh = SceneFileReader::find(node, "mesh");
   const JsonNode* primitive = SceneFileReader::find(node, "primitive");
   if (bool(mesh) == bool(primitive))
@@ -300,12 +303,13 @@ void read_object(const SceneFileReader& r, const JsonNode& node, const std::stri
   };
 
   if (mesh) {
-    static const std::set<std::string> primitive_keys = {"size", "uv_scale", "radius", "tube",
-                                                         "segments", "rings"};
+    static const std::set<std::string> primitive_keys = {"size", "uv_scale", "radius",
+                                                         "tube", "segments", "rings"};
     for (const auto& [key, value] : node.members)
       if (primitive_keys.count(key)) r.fail(value, "\"" + key + "\" applies only to primitives");
     NormalsMode mode = r.choice(node, "normals", NormalsMode::kFile,
-                                {{"file", NormalsMode::kFile}, {"flat", NormalsMode::kFlat},
+                                {{"file", NormalsMode::kFile},
+                                 {"flat", NormalsMode::kFlat},
                                  {"smooth", NormalsMode::kSmooth}});
     r.expect_kind(*mesh, Kind::kString, "\"mesh\"");
     std::string path = (std::filesystem::path(folder) / mesh->string).lexically_normal().string();
@@ -362,7 +366,6 @@ void check_triangle_limit(const SceneData& scene, const std::string& file, const
                      "the scene has " + std::to_string(scene.triangle_count()) +
                          " triangles, over the limit of " + std::to_string(limits.max_triangles));
 }
-
 
 std::unique_ptr<SceneData> load_scene_file(const std::string& path, const LoadOptions& options) {
   return load_scene_text(read_text_file(path, options.limits), path, options);

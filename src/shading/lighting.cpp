@@ -27,8 +27,10 @@ SurfaceSample evaluate_material(const Material& material, const std::vector<Text
     return glm::vec3(sample_texture(textures[index], uv, gradient, filter, anisotropy));
   };
   s.albedo = material.kd * map(material.map_kd);
-  s.specular = material.ks == glm::vec3(0.0f) ? glm::vec3(0.0f) : material.ks * map(material.map_ks);
-  s.emission = material.ke == glm::vec3(0.0f) ? glm::vec3(0.0f) : material.ke * map(material.map_ke);
+  s.specular =
+      material.ks == glm::vec3(0.0f) ? glm::vec3(0.0f) : material.ks * map(material.map_ks);
+  s.emission =
+      material.ke == glm::vec3(0.0f) ? glm::vec3(0.0f) : material.ke * map(material.map_ke);
   s.shininess = material.ns;
   return s;
 }

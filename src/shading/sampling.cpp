@@ -88,8 +88,10 @@ AnisotropicFootprint anisotropic_footprint(const Texture& texture, const UvGradi
 glm::vec4 sample_texture(const Texture& texture, glm::vec2 uv, const UvGradient& gradient,
                          TextureFilter filter, int max_anisotropy) {
   switch (filter) {
-    case TextureFilter::kNearest: return sample_nearest(texture.levels[0], uv);
-    case TextureFilter::kBilinear: return sample_bilinear(texture.levels[0], uv);
+    case TextureFilter::kNearest:
+      return sample_nearest(texture.levels[0], uv);
+    case TextureFilter::kBilinear:
+      return sample_bilinear(texture.levels[0], uv);
     case TextureFilter::kTrilinear:
       return sample_trilinear(texture, uv, texture_lod(texture, gradient));
     case TextureFilter::kAnisotropic: {

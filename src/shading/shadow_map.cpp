@@ -82,14 +82,17 @@ ShadowMap plan_shadow_map(const Light& light, int size, glm::vec3 lo, glm::vec3 
                                 glm::radians(85.0f));
     glm::mat4 proj = glm::perspective(2.0f * half_angle, 1.0f, near_plane, far_plane);
     map.texel_size = 2.0f * std::tan(half_angle) / float(size);
-    map.faces.push_back(face_looking(light.position, light.direction, up_for(light.direction), proj));
+    map.faces.push_back(
+        face_looking(light.position, light.direction, up_for(light.direction), proj));
     return map;
   }
   glm::mat4 proj = glm::perspective(glm::radians(90.0f), 1.0f, near_plane, far_plane);
   map.texel_size = 2.0f / float(size);  // tan 45° = 1
-  const glm::vec3 forwards[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  const glm::vec3 forwards[6] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                 {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
   const glm::vec3 ups[6] = {{0, -1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}, {0, -1, 0}, {0, -1, 0}};
-  for (int f = 0; f < 6; ++f) map.faces.push_back(face_looking(light.position, forwards[f], ups[f], proj));
+  for (int f = 0; f < 6; ++f)
+    map.faces.push_back(face_looking(light.position, forwards[f], ups[f], proj));
   return map;
 }
 

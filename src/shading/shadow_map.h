@@ -43,8 +43,7 @@ struct ShadowMap {
 };
 
 // The faces (matrices, no depth yet) of one light's map, fitted to the scene's world bounds.
-ShadowMap plan_shadow_map(const Light& light, int size, glm::vec3 bounds_min,
-                          glm::vec3 bounds_max);
+ShadowMap plan_shadow_map(const Light& light, int size, glm::vec3 bounds_min, glm::vec3 bounds_max);
 
 // Slope-scaled bias the shadow passes rasterize with: constant + slope · max depth slope per
 // texel, in window depth. Two texels of slope keep a lit surface from shadowing itself at
@@ -58,10 +57,10 @@ constexpr float kShadowBiasConstantOrthographic = 2e-4f;
 float shadow_visibility(const ShadowMap& map, glm::vec3 p);
 
 // Where a surface point with unit normal n is looked up: moved along n by kShadowNormalOffset
-// texels (half a texel) scaled by sin(angle between n and l). Slope-scaled depth bias alone leaves speckled acne
-// on curved surfaces near the terminator, where one texel spans a large depth range; moving the
-// point off the surface by a texel's width, most where the light grazes, removes it without
-// detaching contact shadows.
+// texels (half a texel) scaled by sin(angle between n and l). Slope-scaled depth bias alone leaves
+// speckled acne on curved surfaces near the terminator, where one texel spans a large depth range;
+// moving the point off the surface by a texel's width, most where the light grazes, removes it
+// without detaching contact shadows.
 constexpr float kShadowNormalOffset = 0.5f;
 glm::vec3 shadow_lookup_point(const ShadowMap& map, glm::vec3 p, glm::vec3 n);
 

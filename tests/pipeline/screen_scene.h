@@ -39,7 +39,9 @@ struct TestScene {
     return uint32_t(vertices.clip.size() - 1);
   }
   void clip_vertex(glm::vec4 clip) { vertices.clip.push_back(clip); }
-  void triangle(uint32_t a, uint32_t b, uint32_t c) { triangles.push_back({{a, b, c}, 0, false, false}); }
+  void triangle(uint32_t a, uint32_t b, uint32_t c) {
+    triangles.push_back({{a, b, c}, 0, false, false});
+  }
   // Three new vertices, in order (argument evaluation order is unspecified, so not inline).
   void triangle(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c, double z = 0.0, double w = 1.0) {
     uint32_t ia = vertex(a.x, a.y, z, w);

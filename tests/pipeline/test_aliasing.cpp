@@ -17,7 +17,8 @@ std::vector<float> render_floor(const std::string& filter, int ssaa) {
   std::ofstream(dir + "/scene.json") << R"({
     "camera": {"position": [0, 1, 0], "look_at": [0, 0.55, -4], "fov_y": 50, "near": 0.1, "far": 1000},
     "image": {"width": 128, "height": 64},
-    "render": {"filter": ")" + filter + R"(", "ssaa": )" + std::to_string(ssaa) + R"(},
+    "render": {"filter": ")" + filter + R"(", "ssaa": )" +
+                                            std::to_string(ssaa) + R"(},
     "ambient": [1, 1, 1],
     "objects": [{"primitive": "plane", "size": [1000, 1000], "uv_scale": [250, 250],
                  "material": {"kd": [1, 1, 1], "map_kd": "checker"}}]})";
@@ -42,8 +43,9 @@ TEST(Aliasing, BetterFiltersAreCloserToSupersampledGroundTruth) {
   const double bilinear = rmse(render_floor("bilinear", 1), truth);
   const double trilinear = rmse(render_floor("trilinear", 1), truth);
   const double anisotropic = rmse(render_floor("anisotropic", 1), truth);
-  std::printf("RMSE against 32x32 SSAA (linear): bilinear %.4f, trilinear %.4f, anisotropic16 %.4f\n",
-              bilinear, trilinear, anisotropic);
+  std::printf(
+      "RMSE against 32x32 SSAA (linear): bilinear %.4f, trilinear %.4f, anisotropic16 %.4f\n",
+      bilinear, trilinear, anisotropic);
   RecordProperty("rmse_bilinear", std::to_string(bilinear));
   RecordProperty("rmse_trilinear", std::to_string(trilinear));
   RecordProperty("rmse_anisotropic16", std::to_string(anisotropic));

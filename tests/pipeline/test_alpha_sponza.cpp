@@ -28,7 +28,8 @@ struct Mask {
     int first = -1;
     for (int dj = -radius; dj <= radius; ++dj)
       for (int di = -radius; di <= radius; ++di) {
-        int ii = std::clamp(i + di, 0, image.width - 1), jj = std::clamp(j + dj, 0, image.height - 1);
+        int ii = std::clamp(i + di, 0, image.width - 1),
+            jj = std::clamp(j + dj, 0, image.height - 1);
         int a = image.pixels[(size_t(jj) * image.width + ii) * 4 + 3] >= 128;
         if (first < 0) first = a;
         if (a != first) return std::nullopt;
@@ -46,22 +47,26 @@ std::string scene(const std::string& texture, const char* shadows, bool marker =
   return std::string(R"({
     "camera": {"position": [0, 8, 0.001], "look_at": [0.5, 0, 0], "fov_y": 40},
     "image": {"width": 256, "height": 256},
-    "render": {"shadows": ")") + shadows + R"(", "shadow_map_size": 2048, "cull": "none"},
+    "render": {"shadows": ")") +
+         shadows + R"(", "shadow_map_size": 2048, "cull": "none"},
     "lights": [{"type": "directional", "direction": [1, -1, 0], "irradiance": 2}],
     "objects": [
       {"primitive": "plane", "size": [6, 6], "material": {"kd": [0.5, 0.5, 0.5], "ke": [0.2, 0, 0.2]}},
       {"primitive": "plane", "size": [2, 2], "translate": [0, 1, 0],
-       "material": {)" + quad_colour + R"(, "map_kd": ")" + texture + R"(", "alpha_test": true}}]})";
+       "material": {)" +
+         quad_colour + R"(, "map_kd": ")" + texture + R"(", "alpha_test": true}}]})";
 }
 
 TEST(AlphaSponza, MasksCutTheImageAndTheShadows) {
   FACET_REQUIRE_ASSETS_OR_SKIP();
   for (const char* name : {"5061699253647017043", "16275776544635328252", "8006627369776289000"}) {
-    const std::string texture = shared_path(std::string("assets/sponza_alpha_png/") + name + ".png");
+    const std::string texture =
+        shared_path(std::string("assets/sponza_alpha_png/") + name + ".png");
     Mask mask{load_image(texture, Limits{})};
     ASSERT_EQ(mask.image.channels, 4);
     Framebuffer off = render_json(std::string("sponza_off_") + name, scene(texture, "off"));
-    Framebuffer marked = render_json(std::string("sponza_marker_") + name, scene(texture, "off", true));
+    Framebuffer marked =
+        render_json(std::string("sponza_marker_") + name, scene(texture, "off", true));
     for (const char* mode : {"map", "ray"}) {
       Framebuffer lit = render_json(std::string("sponza_") + mode + name, scene(texture, mode));
       int cut = 0, kept = 0, shadowed = 0, unshadowed = 0, wrong = 0;

@@ -128,7 +128,8 @@ TEST(Coverage, RandomTilingIsWatertight) {
       for (int x = 0; x < 256; ++x)
         for (int s = 0; s < samples; ++s) {
           // The square's boundary lies on pixel edges (16 and 240), never through a sample.
-          double sx = x + 0.5 + pattern.offset[s][0] / 16.0, sy = y + 0.5 + pattern.offset[s][1] / 16.0;
+          double sx = x + 0.5 + pattern.offset[s][0] / 16.0,
+                 sy = y + 0.5 + pattern.offset[s][1] / 16.0;
           int expected = (sx > 16 && sx < 240 && sy > 16 && sy < 240) ? 1 : 0;
           if (coverage.at(x, y, s) != expected && ++errors < 10)
             ADD_FAILURE() << "sample " << x << "," << y << "/" << s << " hit "

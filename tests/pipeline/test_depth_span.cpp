@@ -1,8 +1,8 @@
 // The SIMD depth-span kernels against the scalar expression they must reproduce bit for bit
 // (depth_span.h), on every SIMD target compiled in and usable on this machine.
 #include <gtest/gtest.h>
-
 #include <hwy/targets.h>
+
 #include <random>
 
 #include "pipeline/depth_span.h"

@@ -18,7 +18,8 @@ using test::TestScene;
 // only in a common factor, which changes nothing on screen or in the derivatives.
 UvGradient gradient_of(glm::vec2 uv_x, glm::vec2 uv_y, double w = 1.0) {
   TestScene scene(128, 128, 1);
-  uint32_t a = scene.vertex(0, 0, 0, w), b = scene.vertex(0, 64, 0, w), c = scene.vertex(64, 0, 0, w);
+  uint32_t a = scene.vertex(0, 0, 0, w), b = scene.vertex(0, 64, 0, w),
+           c = scene.vertex(64, 0, 0, w);
   scene.triangle(a, b, c);
   scene.vertices.uv = {glm::vec2(0.0f), uv_y, uv_x};
   std::vector<TriangleAttributes> attributes;

@@ -23,11 +23,12 @@ TEST(NormalMap, ConstantTiltLightsAsTheTiltedNormal) {
 
   for (float bump : {1.0f, 0.5f}) {
     // The plane as an OBJ with an MTL, so that -bm is exercised: u along +X, v along -Z.
-    std::ofstream(dir + "/plane.mtl") << "newmtl m\nKd 0.5 0.5 0.5\nmap_Bump -bm " << bump
-                                      << " normal.png\n";
-    std::ofstream(dir + "/plane.obj") << "mtllib plane.mtl\nv -2 0 2\nv 2 0 2\nv 2 0 -2\nv -2 0 -2\n"
-                                         "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvn 0 1 0\nusemtl m\n"
-                                         "f 1/1/1 2/2/1 3/3/1\nf 1/1/1 3/3/1 4/4/1\n";
+    std::ofstream(dir + "/plane.mtl")
+        << "newmtl m\nKd 0.5 0.5 0.5\nmap_Bump -bm " << bump << " normal.png\n";
+    std::ofstream(dir + "/plane.obj")
+        << "mtllib plane.mtl\nv -2 0 2\nv 2 0 2\nv 2 0 -2\nv -2 0 -2\n"
+           "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvn 0 1 0\nusemtl m\n"
+           "f 1/1/1 2/2/1 3/3/1\nf 1/1/1 3/3/1 4/4/1\n";
     std::ofstream(dir + "/scene.json") << R"({
       "camera": {"position": [0, 5, 0.001], "look_at": [0, 0, 0], "fov_y": 30},
       "image": {"width": 32, "height": 32},

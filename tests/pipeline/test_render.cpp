@@ -42,8 +42,9 @@ TEST(Render, CheckerFloorIsPerspectiveCorrect) {
       int expected = bright ? 255 : srgb8(0.2);
       ++checked;
       if (std::abs(red(frame, x, y) - expected) > 0) {
-        if (++wrong < 10) ADD_FAILURE() << "pixel " << x << "," << y << ": " << red(frame, x, y)
-                                        << ", expected " << expected;
+        if (++wrong < 10)
+          ADD_FAILURE() << "pixel " << x << "," << y << ": " << red(frame, x, y) << ", expected "
+                        << expected;
       }
     }
   }
@@ -87,8 +88,7 @@ TEST(Render, RadiometryMatchesHandComputation) {
   };
   for (const LightCase& c : cases) {
     const int W = 128, H = 128;
-    Framebuffer frame = render_json(std::string("radiometry_") + c.name,
-                                    std::string(R"({
+    Framebuffer frame = render_json(std::string("radiometry_") + c.name, std::string(R"({
       "camera": {"position": [0, 5, 0], "look_at": [0, 0, 0], "up": [0, 0, -1], "fov_y": 60},
       "image": {"width": 128, "height": 128},
       "lights": [)") + c.light_json + R"(],
@@ -123,11 +123,13 @@ TEST(Render, MirroredAndNonUniformScaleLightCorrectly) {
   const Case cases[] = {{"[2, 1, 1]", glm::normalize(glm::dvec3(-1, 2, 0))},
                         {"[-2, 1, 1]", glm::normalize(glm::dvec3(1, 2, 0))}};
   for (const Case& c : cases) {
-    Framebuffer frame = render_json("scaled_normals", std::string(R"({
+    Framebuffer frame = render_json("scaled_normals",
+                                    std::string(R"({
       "camera": {"position": [0, 3, 6], "look_at": [0, 0, 0], "fov_y": 40},
       "image": {"width": 64, "height": 64},
       "lights": [{"type": "directional", "direction": [-1, -1, 0], "irradiance": 3}],
-      "objects": [{"mesh": "quad.obj", "scale": )") + c.scale + R"(,
+      "objects": [{"mesh": "quad.obj", "scale": )") +
+                                        c.scale + R"(,
                    "material": {"kd": [0.5, 0.5, 0.5]}}]})",
                                     "quad.obj", obj);
     glm::dvec3 l = glm::normalize(glm::dvec3(1, 1, 0));
@@ -145,7 +147,8 @@ TEST(Render, BackFaceWithCullNoneIsLitFromTheViewersSide) {
       "camera": {"position": [0, -3, 0.01], "look_at": [0, 0, 0], "fov_y": 60},
       "image": {"width": 32, "height": 32},
       "render": {"cull": "none"},
-      "lights": [{"type": "directional", "direction": )") + direction + R"(, "irradiance": 2}],
+      "lights": [{"type": "directional", "direction": )") +
+                                        direction + R"(, "irradiance": 2}],
       "objects": [{"primitive": "plane", "size": [10, 10], "material": {"kd": [0.5, 0.5, 0.5]}}]})");
   };
   EXPECT_NEAR(red(render_with_light("[0, 1, 0]"), 16, 16), srgb8(2.0 * 0.5 / kPi), 1);
@@ -159,11 +162,13 @@ TEST(Render, OcclusionKeepsTheNearestSurface) {
         "translate": [0, 0, 1], "material": {"kd": [0, 0, 0], "ke": [1, 0, 0]}})";
     std::string green_plane = R"({"primitive": "plane", "size": [4, 4], "rotate": [90, 0, 0],
         "translate": [0, 0, -1], "material": {"kd": [0, 0, 0], "ke": [0, 1, 0]}})";
-    Framebuffer frame = render_json("occlusion", std::string(R"({
+    Framebuffer frame = render_json(
+        "occlusion",
+        std::string(R"({
       "camera": {"position": [0, 0, 5], "fov_y": 60},
       "image": {"width": 32, "height": 32},
-      "objects": [)") + (red_first ? red_plane + "," + green_plane : green_plane + "," + red_plane) +
-                                                     "]}");
+      "objects": [)") +
+            (red_first ? red_plane + "," + green_plane : green_plane + "," + red_plane) + "]}");
     size_t centre = (16 * 32 + 16) * 4;
     EXPECT_EQ(frame.rgba8[centre + 0], 255);
     EXPECT_EQ(frame.rgba8[centre + 1], 0);

@@ -60,21 +60,28 @@ std::string box_scene(const LightCase& light, const char* shadows, bool with_box
   return std::string(R"({
     "camera": {"position": [0, 14, 0.001], "look_at": [0, 0, 0], "fov_y": 45},
     "image": {"width": 200, "height": 200},
-    "render": {"shadows": ")") + shadows + R"(", "shadow_map_size": 2048},
-    "lights": [)" + light.json + R"(],
+    "render": {"shadows": ")") +
+         shadows + R"(", "shadow_map_size": 2048},
+    "lights": [)" +
+         light.json + R"(],
     "objects": [{"primitive": "plane", "size": [40, 40], "material": {"kd": [0.5, 0.5, 0.5]}})" +
          (with_box ? box : "") + "]}";
 }
 
 // World size of one pixel on the floor, for this camera.
-double pixel_size() { return 2.0 * 14.0 * std::tan(kFov * kPi / 360.0) / kSize; }
+double pixel_size() {
+  return 2.0 * 14.0 * std::tan(kFov * kPi / 360.0) / kSize;
+}
 
 TEST(ShadowQuality, RayGivesTheAnalyticOutlineAndMapsAgree) {
   const double px = pixel_size();
   for (const LightCase& light : light_cases()) {
-    Framebuffer lit = render_json(std::string("q_off_") + light.name, box_scene(light, "off", true));
-    Framebuffer ray = render_json(std::string("q_ray_") + light.name, box_scene(light, "ray", true));
-    Framebuffer map = render_json(std::string("q_map_") + light.name, box_scene(light, "map", true));
+    Framebuffer lit =
+        render_json(std::string("q_off_") + light.name, box_scene(light, "off", true));
+    Framebuffer ray =
+        render_json(std::string("q_ray_") + light.name, box_scene(light, "ray", true));
+    Framebuffer map =
+        render_json(std::string("q_map_") + light.name, box_scene(light, "map", true));
     int judged = 0, wrong = 0, outside_band = 0, agree = 0, shadowed = 0;
     for (int y = 0; y < kSize; ++y) {
       for (int x = 0; x < kSize; ++x) {
@@ -138,7 +145,8 @@ TEST(ShadowQuality, RestingBoxHasContactShadow) {
                  nullptr};
   for (const char* mode : {"map", "ray"}) {
     Framebuffer lit = render_json("contact_off", box_scene(side, "off", true, 0.0));
-    Framebuffer shadowed = render_json(std::string("contact_") + mode, box_scene(side, mode, true, 0.0));
+    Framebuffer shadowed =
+        render_json(std::string("contact_") + mode, box_scene(side, mode, true, 0.0));
     const double px = pixel_size();
     int checked = 0;
     for (int y = 0; y < kSize; ++y) {

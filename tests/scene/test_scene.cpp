@@ -97,12 +97,14 @@ TEST(SceneFile, ReadsLightsAndTransforms) {
        "inner_angle": 20, "outer_angle": 30},
       {"type": "directional", "direction": [-1, -2, -1], "irradiance": 2.0}],
     "objects": [{"primitive": "cube", "translate": [1, 2, 3], "rotate": [90, 0, 0], "scale": [2, 1, 1]}]
-  })"), LoadOptions{});
+  })"),
+                               LoadOptions{});
   ASSERT_EQ(scene->lights.size(), 2u);
   EXPECT_EQ(scene->lights[0].direction, glm::vec3(0, -1, 0));
   EXPECT_NEAR(scene->lights[0].cos_inner, std::cos(glm::radians(20.0f)), 1e-6);
   EXPECT_NEAR(scene->lights[1].direction.y, -2.0f / std::sqrt(6.0f), 1e-6);
-  // M = T · Rz · Ry · Rx · S: (1, 0, 0) scales to (2, 0, 0); (0, 1, 0) rotates about X to (0, 0, 1).
+  // M = T · Rz · Ry · Rx · S: (1, 0, 0) scales to (2, 0, 0); (0, 1, 0) rotates about X to (0, 0,
+  // 1).
   const glm::mat4& m = scene->objects[0].model;
   glm::vec3 x = glm::vec3(m * glm::vec4(1, 0, 0, 1)), y = glm::vec3(m * glm::vec4(0, 1, 0, 1));
   EXPECT_NEAR(glm::distance(x, glm::vec3(3, 2, 3)), 0.0f, 1e-5);
@@ -112,9 +114,10 @@ TEST(SceneFile, ReadsLightsAndTransforms) {
 TEST(SceneFile, MaterialKeysOverrideEveryMaterialOfAMesh) {
   FACET_REQUIRE_ASSETS_OR_SKIP();
   std::string box = test::shared_path("assets/obj_tricky_tinyobjloader/cornell_box.obj");
-  auto scene = load_scene_file(write_scene("override", R"({"objects": [{"mesh": ")" + box +
-                                                           R"(", "material": {"ks": [0.5, 0.5, 0.5]}}]})"),
-                               LoadOptions{});
+  auto scene =
+      load_scene_file(write_scene("override", R"({"objects": [{"mesh": ")" + box +
+                                                  R"(", "material": {"ks": [0.5, 0.5, 0.5]}}]})"),
+                      LoadOptions{});
   ASSERT_GE(scene->materials.size(), 3u);
   bool kd_differs = false;
   for (const Material& m : scene->materials) {
@@ -125,7 +128,8 @@ TEST(SceneFile, MaterialKeysOverrideEveryMaterialOfAMesh) {
 }
 
 TEST(SceneFile, MissingTextureWarnsOrFailsWhenStrict) {
-  std::string json = R"({"objects": [{"primitive": "plane", "material": {"map_kd": "missing.png"}}]})";
+  std::string json =
+      R"({"objects": [{"primitive": "plane", "material": {"map_kd": "missing.png"}}]})";
   auto scene = load_scene_file(write_scene("missing_texture", json), LoadOptions{});
   ASSERT_EQ(scene->warnings.size(), 1u);
   EXPECT_NE(scene->warnings[0].find("missing.png"), std::string::npos);
@@ -138,7 +142,8 @@ TEST(SceneFile, MissingTextureWarnsOrFailsWhenStrict) {
 // Every generated primitive: outward normals, faces wound counter-clockwise seen from outside.
 void expect_closed_outward(const MeshGeometry& mesh) {
   for (size_t t = 0; t < mesh.indices.size() / 3; ++t) {
-    glm::vec3 p0 = mesh.positions[mesh.indices[t * 3]], p1 = mesh.positions[mesh.indices[t * 3 + 1]],
+    glm::vec3 p0 = mesh.positions[mesh.indices[t * 3]],
+              p1 = mesh.positions[mesh.indices[t * 3 + 1]],
               p2 = mesh.positions[mesh.indices[t * 3 + 2]];
     glm::vec3 face = glm::cross(p1 - p0, p2 - p0);
     if (glm::length(face) < 1e-9f) continue;  // pole triangles
@@ -207,9 +212,8 @@ TEST(BareModel, IsFramedAndLit) {
   EXPECT_FALSE(scene->lights.empty());
   glm::vec3 eye(scene->camera.position[0], scene->camera.position[1], scene->camera.position[2]);
   glm::vec3 target(scene->camera.look_at[0], scene->camera.look_at[1], scene->camera.look_at[2]);
-  glm::mat4 vp = glm::perspective(glm::radians(scene->camera.fov_y_degrees),
-                                  1280.0f / 720.0f, scene->camera.near_plane,
-                                  scene->camera.far_plane) *
+  glm::mat4 vp = glm::perspective(glm::radians(scene->camera.fov_y_degrees), 1280.0f / 720.0f,
+                                  scene->camera.near_plane, scene->camera.far_plane) *
                  glm::lookAt(eye, target, glm::vec3(0, 1, 0));
   for (glm::vec3 p : {glm::vec3(10, 0, 0), glm::vec3(14, 0, 0), glm::vec3(10, 3, -2)}) {
     glm::vec4 c = vp * glm::vec4(p, 1.0f);
