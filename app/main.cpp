@@ -63,6 +63,7 @@ void add_render_flags(CLI::App& app, RenderFlags& f) {
       ->capture_default_str();
   app.add_option("--max-texture-size", f.limits.max_texture_dimension,
                  "limit: texture width or height")
+      ->check(CLI::Range(1, 65535))  // at most 16 mip levels (shading/sampling.h)
       ->capture_default_str();
   app.add_option("--max-texture-memory", f.limits.max_texture_bytes_total,
                  "limit: bytes of decoded textures in total")

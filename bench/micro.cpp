@@ -135,8 +135,8 @@ void BM_RasterTile(benchmark::State& state) {
   visibility.triangle.resize(size_t(kTileSize) * kTileSize * samples);
   visibility.depth.resize(visibility.triangle.size());
   SceneData scene;
-  const AlphaTestInputs alpha{
-      &scene, &in.vertices, &in.sources, &attributes, TextureFilter::kBilinear, 1};
+  const ShadingData alpha = make_shading_data(scene, in.vertices, in.sources, attributes, {}, view,
+                                              TextureFilter::kBilinear, 1);
   double area = 0;  // pixels covered, summed over triangles (overdraw included)
   for (const TriangleAttributes& a : attributes)
     area += double(a.area2) / 2.0 / double(kSubpixelScale) / double(kSubpixelScale);
@@ -202,13 +202,13 @@ void run_sampling(benchmark::State& state, Sample&& sample) {
 }
 
 void BM_SampleBilinear(benchmark::State& state) {
-  const Texture& t = test_texture();
+  const TextureView t = texture_view(test_texture());
   run_sampling(state, [&](glm::vec2 uv) { return sample_bilinear(t.levels[0], uv); });
 }
 BENCHMARK(BM_SampleBilinear)->ArgNames({"coherent"})->Arg(0)->Arg(1);
 
 void BM_SampleTrilinear(benchmark::State& state) {
-  const Texture& t = test_texture();
+  const TextureView t = texture_view(test_texture());
   run_sampling(state, [&](glm::vec2 uv) { return sample_trilinear(t, uv, 1.3f); });
 }
 BENCHMARK(BM_SampleTrilinear)->ArgNames({"coherent"})->Arg(0)->Arg(1);
@@ -216,7 +216,7 @@ BENCHMARK(BM_SampleTrilinear)->ArgNames({"coherent"})->Arg(0)->Arg(1);
 // The whole sample_texture path (λ from the gradient, then the filter) for trilinear and 16×
 // anisotropic, with a footprint 8:1 stretched along u (8 probes at 16×).
 void BM_SampleTextureTrilinear(benchmark::State& state) {
-  const Texture& t = test_texture();
+  const TextureView t = texture_view(test_texture());
   const UvGradient g{{8.0f / 1024.0f, 0.0f}, {0.0f, 1.0f / 1024.0f}};
   run_sampling(
       state, [&](glm::vec2 uv) { return sample_texture(t, uv, g, TextureFilter::kTrilinear, 1); });
@@ -224,7 +224,7 @@ void BM_SampleTextureTrilinear(benchmark::State& state) {
 BENCHMARK(BM_SampleTextureTrilinear)->ArgNames({"coherent"})->Arg(0)->Arg(1);
 
 void BM_SampleAnisotropic(benchmark::State& state) {
-  const Texture& t = test_texture();
+  const TextureView t = texture_view(test_texture());
   const UvGradient g{{8.0f / 1024.0f, 0.0f}, {0.0f, 1.0f / 1024.0f}};
   state.counters["probes"] = anisotropic_footprint(t, g, 16).probes;
   run_sampling(state, [&](glm::vec2 uv) {
@@ -267,7 +267,8 @@ void BM_ShadeBlinnPhong(benchmark::State& state) {
   const glm::vec3 ambient(0.03f);
   for (auto _ : state) {
     glm::vec3 sum(0.0f);
-    for (const SurfaceSample& s : surfaces) sum += shade_blinn_phong(s, lights, ambient, nullptr);
+    for (const SurfaceSample& s : surfaces)
+      sum += shade_blinn_phong(s, lights.data(), light_count, ambient, FullyLit{});
     benchmark::DoNotOptimize(sum);
   }
   state.SetItemsProcessed(state.iterations() * int64_t(surfaces.size()));

@@ -159,22 +159,22 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
 
   const int tiles = bins_.tiles_x * bins_.tiles_y;
   t = Clock::now();
-  const AlphaTestInputs alpha{&scene,       &vertices_,     &sources_,
-                              &attributes_, options.filter, options.anisotropy};
+  make_texture_views(scene.textures, texture_views_);
+  const ShadingData shading =
+      make_shading_data(scene, vertices_, sources_, attributes_, texture_views_, view,
+                        options.filter, options.anisotropy);
   if (options.seed_method) {
     parallel_for(tiles, stats.threads, [&](int tile) {
       run_raster_tile_every_triangle(tile, bins_, triangles_, visibility_);
     });
   } else {
     parallel_for(tiles, stats.threads,
-                 [&](int tile) { run_raster_tile(tile, bins_, triangles_, alpha, visibility_); });
+                 [&](int tile) { run_raster_tile(tile, bins_, triangles_, shading, visibility_); });
   }
   stats.raster_ms = elapsed_ms(t);
 
-  ShadeInputs inputs{
-      &scene,       &view,        &vertices_,     &sources_,          &triangles_,
-      &attributes_, &visibility_, options.filter, options.anisotropy, to_vec3(options.background),
-      shadow_source};
+  const ShadeInputs inputs{shading, &triangles_, &visibility_, to_vec3(options.background),
+                           shadow_source};
   t = Clock::now();
   parallel_for(tiles, stats.threads,
                [&](int tile) { run_shade_tile(tile, bins_, inputs, linear_); });

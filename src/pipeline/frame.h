@@ -21,6 +21,7 @@ class FrameRenderer {
   TileBins bins_;
   VisibilityBuffer visibility_;
   std::vector<glm::vec3> linear_;
+  std::vector<TextureView> texture_views_;
   ShadowWork shadow_work_;
   ShadowMapSet shadow_maps_;
   ShadowMapKey shadow_key_;  // what shadow_maps_ were drawn for

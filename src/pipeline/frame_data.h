@@ -10,6 +10,8 @@
 #include <glm/vec4.hpp>
 #include <vector>
 
+#include "core/hd.h"
+
 namespace facet {
 
 // SPEC §4: vertices snap to 1/256 pixel.
@@ -67,14 +69,14 @@ static_assert(sizeof(TriangleSetup) == 80, "keep the raster's per-triangle data 
 constexpr uint32_t kAlphaTested = 1u << 0;  // take the masked raster path
 constexpr uint32_t kNotTopLeft = 1u << 1;   // bits 1..3: edge k is neither top nor left
 
-inline int64_t depth_reference_x(const TriangleSetup& t) {
+FACET_HD inline int64_t depth_reference_x(const TriangleSetup& t) {
   return int64_t(t.min_x) * kSubpixelScale + kSubpixelScale / 2;
 }
-inline int64_t depth_reference_y(const TriangleSetup& t) {
+FACET_HD inline int64_t depth_reference_y(const TriangleSetup& t) {
   return int64_t(t.min_y) * kSubpixelScale + kSubpixelScale / 2;
 }
 // The exact edge constant, without the top-left adjustment, for interpolation.
-inline int64_t edge_constant(const TriangleSetup& t, int k) {
+FACET_HD inline int64_t edge_constant(const TriangleSetup& t, int k) {
   return t.c[k] + ((t.flags & (kNotTopLeft << k)) ? 1 : 0);
 }
 
@@ -108,6 +110,17 @@ struct SamplePattern {
   int count;
   int8_t offset[8][2];
 };
-const SamplePattern& sample_pattern(int samples);
+FACET_HD inline SamplePattern sample_pattern(int samples) {
+  switch (samples) {
+    case 2:
+      return {2, {{4, 4}, {-4, -4}}};
+    case 4:
+      return {4, {{-2, -6}, {6, -2}, {-6, 2}, {2, 6}}};
+    case 8:
+      return {8, {{1, -3}, {-1, 3}, {5, 1}, {-3, -5}, {-5, 5}, {-7, -1}, {3, 7}, {7, -7}}};
+    default:
+      return {1, {{0, 0}}};
+  }
+}
 
 }  // namespace facet

@@ -1,10 +1,13 @@
-// Attribute interpolation at a pixel centre, shared by the shade stage and the masked raster
-// path of alpha-tested triangles: perspective-correct barycentrics in the source triangle and
-// their analytic derivatives per pixel (SPEC §4: "analytic per-pixel derivatives").
+// Attribute interpolation at a pixel centre, shared by the shade stage, the masked raster path
+// of alpha-tested triangles and the CUDA backend (core/hd.h): perspective-correct barycentrics
+// in the source triangle and their analytic derivatives per pixel (SPEC §4: "analytic per-pixel
+// derivatives").
 #pragma once
 
+#include <algorithm>
 #include <glm/vec3.hpp>
 
+#include "core/hd.h"
 #include "pipeline/frame_data.h"
 #include "shading/sampling.h"
 
@@ -15,16 +18,52 @@ namespace facet {
 struct PixelBarycentrics {
   glm::vec3 b, db_dx, db_dy;
 };
-PixelBarycentrics interpolate_pixel(const TriangleSetup& t, const TriangleAttributes& attributes,
-                                    int x, int y);
+FACET_HD inline PixelBarycentrics interpolate_pixel(const TriangleSetup& t,
+                                                    const TriangleAttributes& attributes, int x,
+                                                    int y) {
+  const double area2 = double(attributes.area2);
+  const float* inv_w = attributes.inv_w;
+  const double px = double(x) * kSubpixelScale + kSubpixelScale / 2;
+  const double py = double(y) * kSubpixelScale + kSubpixelScale / 2;
+  // Screen-space barycentrics λ_k = E_k / (2·area): linear in x and y.
+  double lambda[3], sum = 0;
+  for (int k = 0; k < 3; ++k) {
+    lambda[k] = (double(t.a[k]) * px + double(t.b[k]) * py + double(edge_constant(t, k))) / area2;
+    lambda[k] = std::max(lambda[k], 0.0);
+    sum += lambda[k];
+  }
+  // Interpolate b/w and 1/w linearly in screen space; their ratio is perspective-correct.
+  glm::dvec3 num(0.0), num_dx(0.0), num_dy(0.0);
+  double den = 0, den_dx = 0, den_dy = 0;
+  for (int k = 0; k < 3; ++k) {
+    double l = lambda[k] / sum;
+    double dl_dx = double(t.a[k]) * kSubpixelScale / area2;
+    double dl_dy = double(t.b[k]) * kSubpixelScale / area2;
+    glm::dvec3 bw = glm::dvec3(attributes.source_bary[k]) * double(inv_w[k]);
+    num += l * bw;
+    num_dx += dl_dx * bw;
+    num_dy += dl_dy * bw;
+    den += l * inv_w[k];
+    den_dx += dl_dx * inv_w[k];
+    den_dy += dl_dy * inv_w[k];
+  }
+  PixelBarycentrics out;
+  out.b = glm::vec3(num / den);
+  // Quotient rule: d(n/d) = (n'·d - n·d') / d².
+  out.db_dx = glm::vec3((num_dx * den - num * den_dx) / (den * den));
+  out.db_dy = glm::vec3((num_dy * den - num * den_dy) / (den * den));
+  return out;
+}
 
 template <typename T>
-T interpolate_vertex(const std::vector<T>& attribute, const SourceTriangle& source, glm::vec3 b) {
+FACET_HD T interpolate_vertex(const T* attribute, const SourceTriangle& source, glm::vec3 b) {
   return b.x * attribute[source.v[0]] + b.y * attribute[source.v[1]] + b.z * attribute[source.v[2]];
 }
 
 // ∂uv/∂x and ∂uv/∂y at the pixel, for texture LOD.
-UvGradient uv_gradient(const VertexBuffer& vertices, const SourceTriangle& source,
-                       const PixelBarycentrics& pb);
+FACET_HD inline UvGradient uv_gradient(const glm::vec2* uv, const SourceTriangle& source,
+                                       const PixelBarycentrics& pb) {
+  return {interpolate_vertex(uv, source, pb.db_dx), interpolate_vertex(uv, source, pb.db_dy)};
+}
 
 }  // namespace facet

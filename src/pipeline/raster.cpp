@@ -5,30 +5,16 @@
 #include "pipeline/raster.h"
 
 #include "pipeline/depth_span.h"
-#include "pipeline/interpolate.h"
 #include "pipeline/stages.h"
-#include "shading/lighting.h"
 
 namespace facet {
 namespace {
-
-// SPEC §4 alpha test, once per pixel at its centre (clamped onto the triangle), like shading.
-bool alpha_passes(const AlphaTestInputs& in, uint32_t id, const TriangleSetup& t, int x, int y) {
-  const TriangleAttributes& attributes = (*in.attributes)[id];
-  const SourceTriangle& source = (*in.sources)[attributes.source];
-  const PixelBarycentrics pb = interpolate_pixel(t, attributes, x, y);
-  const glm::vec2 uv = interpolate_vertex(in.vertices->uv, source, pb.b);
-  const float alpha =
-      material_alpha(in.scene->materials[source.material], in.scene->textures, uv,
-                     uv_gradient(*in.vertices, source, pb), in.filter, in.anisotropy);
-  return alpha >= 0.5f;
-}
 
 // One triangle of a tile's bin, through the masked path when it is alpha-tested: alpha is
 // fetched before any depth is written.
 template <typename DepthTest, typename DepthSpan>
 void rasterize_tile_triangle(uint32_t id, const TriangleSetup& t, int x0, int y0, int x1, int y1,
-                             const SamplePattern& pattern, const AlphaTestInputs& alpha,
+                             const SamplePattern& pattern, const ShadingData& alpha,
                              DepthTest&& depth_test, DepthSpan&& depth_span) {
   if (t.flags & kAlphaTested) {
     rasterize_triangle(
@@ -42,28 +28,8 @@ void rasterize_tile_triangle(uint32_t id, const TriangleSetup& t, int x0, int y0
 
 }  // namespace
 
-const SamplePattern& sample_pattern(int samples) {
-  // D3D standard sample positions, 1/16 pixel from the centre (SPEC §4).
-  static const SamplePattern patterns[4] = {
-      {1, {{0, 0}}},
-      {2, {{4, 4}, {-4, -4}}},
-      {4, {{-2, -6}, {6, -2}, {-6, 2}, {2, 6}}},
-      {8, {{1, -3}, {-1, 3}, {5, 1}, {-3, -5}, {-5, 5}, {-7, -1}, {3, 7}, {7, -7}}},
-  };
-  switch (samples) {
-    case 2:
-      return patterns[1];
-    case 4:
-      return patterns[2];
-    case 8:
-      return patterns[3];
-    default:
-      return patterns[0];
-  }
-}
-
 void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleSetup>& triangles,
-                     const AlphaTestInputs& alpha, VisibilityBuffer& visibility) {
+                     const ShadingData& alpha, VisibilityBuffer& visibility) {
   const int tile_x0 = (tile % bins.tiles_x) * kTileSize;
   const int tile_y0 = (tile / bins.tiles_x) * kTileSize;
   const int tile_x1 = std::min(tile_x0 + kTileSize, visibility.width) - 1;

@@ -11,8 +11,7 @@ void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int t
                      ShadowWork& work, ShadowMapSet& set) {
   const int size = options.shadow_map_size;
   // Alpha-tested surfaces cut their shadows too (SPEC §4), sampled as the image samples them.
-  const AlphaTestInputs alpha{&scene,           &work.vertices, &work.sources,
-                              &work.attributes, options.filter, options.anisotropy};
+  make_texture_views(scene.textures, work.texture_views);
   glm::vec3 lo, hi;
   scene.world_bounds(lo, hi);
   set.maps.resize(scene.lights.size());
@@ -20,8 +19,10 @@ void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int t
     ShadowMap& map = set.maps[l];
     ShadowMap planned = plan_shadow_map(scene.lights[l], size, lo, hi);
     // Keep last frame's depth storage: steady-state frames allocate nothing here.
-    for (size_t f = 0; f < planned.faces.size() && f < map.faces.size(); ++f)
+    for (size_t f = 0; f < planned.faces.size() && f < map.faces.size(); ++f) {
       planned.faces[f].depth.swap(map.faces[f].depth);
+      planned.faces[f].tile_drawn.swap(map.faces[f].tile_drawn);
+    }
     map = std::move(planned);
     for (ShadowFace& face : map.faces) {
       FrameView view;
@@ -39,6 +40,9 @@ void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int t
       run_setup(work.vertices, work.sources, view, threads, work.setup_chunks, work.triangles,
                 work.attributes);
       run_bin(work.triangles, view, work.bins);
+      const ShadingData alpha =
+          make_shading_data(scene, work.vertices, work.sources, work.attributes, work.texture_views,
+                            view, options.filter, options.anisotropy);
       work.visibility.width = work.visibility.height = size;
       work.visibility.samples = 1;
       work.visibility.triangle.clear();  // depth only
@@ -60,6 +64,7 @@ void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int t
       face.depth.swap(work.visibility.depth);
     }
   }
+  set.refresh_views();
 }
 
 ShadowMapKey shadow_map_key(const SceneData& scene, const RenderOptions& options) {

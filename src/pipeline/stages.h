@@ -5,6 +5,7 @@
 #include <glm/mat4x4.hpp>
 
 #include "pipeline/frame_data.h"
+#include "pipeline/shade_pixel.h"
 #include "scene/scene.h"
 #include "shading/shadow_map.h"
 
@@ -51,20 +52,18 @@ SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTria
 // bin.cpp: sorts triangle ids into 64×64 tiles, keeping submission order per tile.
 void run_bin(const std::vector<TriangleSetup>& triangles, const FrameView& view, TileBins& bins);
 
-// What the masked raster path needs to evaluate an alpha-tested triangle's alpha.
-struct AlphaTestInputs {
-  const SceneData* scene;
-  const VertexBuffer* vertices;
-  const std::vector<SourceTriangle>* sources;
-  const std::vector<TriangleAttributes>* attributes;
-  TextureFilter filter;
-  int anisotropy;
-};
+// shade.cpp: the ShadingData of a frame or shadow pass, over the views of the scene's textures
+// (make_texture_views).
+ShadingData make_shading_data(const SceneData& scene, const VertexBuffer& vertices,
+                              const std::vector<SourceTriangle>& sources,
+                              const std::vector<TriangleAttributes>& attributes,
+                              const std::vector<TextureView>& views, const FrameView& view,
+                              TextureFilter filter, int anisotropy);
 
 // raster.cpp: clears one tile of the visibility buffer and rasterizes its bin into it;
 // alpha-tested triangles keep only the pixels whose alpha at the centre is ≥ 0.5.
 void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleSetup>& triangles,
-                     const AlphaTestInputs& alpha, VisibilityBuffer& visibility);
+                     const ShadingData& alpha, VisibilityBuffer& visibility);
 
 // raster.cpp: the seed renderer's method, for `facet bench --seed-method` only: every pixel of
 // the tile tested against every triangle of the frame, at the pixel centre, one sample.
@@ -74,15 +73,9 @@ void run_raster_tile_every_triangle(int tile, const TileBins& bins,
 
 // shade.cpp: shades one tile: the MSAA-averaged linear colour of each of its pixels.
 struct ShadeInputs {
-  const SceneData* scene;
-  const FrameView* view;
-  const VertexBuffer* vertices;
-  const std::vector<SourceTriangle>* sources;
+  ShadingData data;
   const std::vector<TriangleSetup>* triangles;
-  const std::vector<TriangleAttributes>* attributes;
   const VisibilityBuffer* visibility;
-  TextureFilter filter;
-  int anisotropy;
   glm::vec3 background;
   const ShadowSource* shadows;  // null: shadows off
 };
@@ -100,6 +93,7 @@ struct ShadowWork {
   TileBins bins;
   VisibilityBuffer visibility;
   std::vector<int> drawn_tiles;
+  std::vector<TextureView> texture_views;
 };
 void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int threads,
                      ShadowWork& work, ShadowMapSet& maps);

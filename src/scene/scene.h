@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/hd.h"
 #include "facet/facet.h"
 
 namespace facet {
@@ -47,7 +48,7 @@ struct Material {
   float bump_multiplier = 1.0f;  // MTL -bm: scales the normal map's tangent-plane components
 
   // SPEC §4: a material with map_d, d < 1 or alpha_test is cut where its alpha < 0.5.
-  bool alpha_tested() const { return map_d >= 0 || d < 1.0f || alpha_test; }
+  FACET_HD bool alpha_tested() const { return map_d >= 0 || d < 1.0f || alpha_test; }
 };
 
 // Triangle geometry in object space. Vertices are unique (position, normal, uv) corners;

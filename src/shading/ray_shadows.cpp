@@ -24,7 +24,7 @@ namespace {
 
 // Sampled bilinearly on level 0: a shadow ray has no pixel footprint to choose a mip level from,
 // and bilinear keeps the cut edge where the main pass's magnified texture puts it.
-float alpha_at(const Material& m, const std::vector<Texture>& textures, glm::vec2 uv) {
+float alpha_at(const Material& m, const TextureView* textures, glm::vec2 uv) {
   return material_alpha(m, textures, uv, UvGradient{}, TextureFilter::kBilinear, 1);
 }
 
@@ -57,7 +57,8 @@ struct RayShadows::Impl {
   int threads = 0;
   std::vector<ObjectKey> keys;
 
-  const SceneData* scene = nullptr;  // bound by update(); the filter reads it
+  const SceneData* scene = nullptr;        // bound by update(); the filter reads it
+  std::vector<TextureView> texture_views;  // of scene->textures
   RTCDevice device = nullptr;
   RTCScene rtc_scene = nullptr;
   // The filters' user data, one per alpha-tested object; reserved before the geometries take
@@ -97,7 +98,7 @@ void alpha_filter(const RTCFilterFunctionNArguments* args) {
     const uint32_t* corner = &mesh.indices[size_t(prim) * 3];
     glm::vec2 uv =
         (1.0f - u - v) * mesh.uvs[corner[0]] + u * mesh.uvs[corner[1]] + v * mesh.uvs[corner[2]];
-    if (alpha_at(material, scene.textures, uv) < kAlphaCutoff) args->valid[i] = 0;
+    if (alpha_at(material, data->impl->texture_views.data(), uv) < kAlphaCutoff) args->valid[i] = 0;
   }
 }
 
@@ -122,6 +123,7 @@ RayShadows::~RayShadows() = default;
 bool RayShadows::update(const SceneData& scene, int threads) {
   Impl& d = *impl_;
   d.scene = &scene;
+  make_texture_views(scene.textures, d.texture_views);
   std::vector<Impl::ObjectKey> keys;
   keys.reserve(scene.objects.size());
   for (const Object& object : scene.objects) {

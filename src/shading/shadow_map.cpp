@@ -22,41 +22,6 @@ ShadowFace face_looking(glm::vec3 eye, glm::vec3 forward, glm::vec3 up, const gl
   return face;
 }
 
-// Depth of p in a face and its texel position (x right, y down, in texels); false when p is
-// outside the face's frustum depth range, or so far off the map (or NaN: a broken coordinate)
-// that its texel would not fit an int — a point off the map is lit either way. x and y are
-// always set, to 0 when false.
-bool project(const ShadowFace& face, int size, glm::vec3 p, float& x, float& y, float& depth) {
-  x = y = 0.0f;
-  depth = 1.0f;
-  glm::vec4 c = face.view_projection * glm::vec4(p, 1.0f);
-  if (!(c.w > 0.0f)) return false;
-  float inv_w = 1.0f / c.w;
-  const float px = (c.x * inv_w * 0.5f + 0.5f) * float(size);
-  const float py = (0.5f - c.y * inv_w * 0.5f) * float(size);
-  constexpr float kFarOff = 1 << 30;  // texels; the map has at most 16384 on a side
-  if (!(std::abs(px) < kFarOff && std::abs(py) < kFarOff)) return false;
-  x = px;
-  y = py;
-  depth = c.z * inv_w * 0.5f + 0.5f;
-  return depth <= 1.0f;
-}
-
-// 1 when the texel (i, j) of the face holds nothing nearer than `depth`; taps off the map see
-// no occluder.
-float lit(const ShadowFace& face, int size, int i, int j, float depth) {
-  if (i < 0 || j < 0 || i >= size || j >= size) return 1.0f;
-  if (!face.tile_drawn[size_t(j / kShadowTile) * face.tiles_x + i / kShadowTile]) return 1.0f;
-  return face.depth[size_t(j) * size + i] >= depth ? 1.0f : 0.0f;
-}
-
-int cube_face_of(glm::vec3 d) {
-  glm::vec3 a = glm::abs(d);
-  if (a.x >= a.y && a.x >= a.z) return d.x >= 0.0f ? 0 : 1;
-  if (a.y >= a.z) return d.y >= 0.0f ? 2 : 3;
-  return d.z >= 0.0f ? 4 : 5;
-}
-
 }  // namespace
 
 ShadowMap plan_shadow_map(const Light& light, int size, glm::vec3 lo, glm::vec3 hi) {
@@ -96,67 +61,24 @@ ShadowMap plan_shadow_map(const Light& light, int size, glm::vec3 lo, glm::vec3 
   return map;
 }
 
-glm::vec3 shadow_lookup_point(const ShadowMap& map, glm::vec3 p, glm::vec3 n) {
-  glm::vec3 l;
-  float texel = map.texel_size;
-  if (map.type == LightType::kDirectional) {
-    l = -map.faces[0].forward;
-  } else {
-    glm::vec3 d = map.light_position - p;
-    float distance = glm::length(d);
-    if (!(distance > 0.0f)) return p;
-    l = d / distance;
-    texel *= distance;
+ShadowMapView shadow_map_view(const ShadowMap& map) {
+  ShadowMapView view;
+  view.type = map.type;
+  view.size = map.size;
+  view.light_position = map.light_position;
+  view.texel_size = map.texel_size;
+  view.face_count = int(map.faces.size());
+  for (int f = 0; f < view.face_count && f < 6; ++f) {
+    const ShadowFace& face = map.faces[f];
+    view.faces[f] = {face.view_projection, face.forward,           face.right,  face.up,
+                     face.depth.data(),    face.tile_drawn.data(), face.tiles_x};
   }
-  float cos_angle = std::clamp(glm::dot(n, l), -1.0f, 1.0f);
-  float sin_angle = std::sqrt(1.0f - cos_angle * cos_angle);
-  return p + n * (kShadowNormalOffset * texel * sin_angle);
+  return view;
 }
 
-float shadow_visibility(const ShadowMap& map, glm::vec3 p) {
-  const int size = map.size;
-  if (map.type != LightType::kPoint) {
-    float x, y, depth;
-    if (!project(map.faces[0], size, p, x, y, depth)) return 1.0f;
-    int i = int(std::floor(x)), j = int(std::floor(y));
-    float sum = 0.0f;
-    for (int dj = -1; dj <= 1; ++dj)
-      for (int di = -1; di <= 1; ++di) sum += lit(map.faces[0], size, i + di, j + dj, depth);
-    return sum / 9.0f;
-  }
-  // Cube: find p's texel on its face, then send each tap along the face's axes as a direction
-  // from the light, so a tap beyond the face's edge lands on the neighbouring face.
-  glm::vec3 d = p - map.light_position;
-  const int home_index = cube_face_of(d);
-  const ShadowFace& home = map.faces[home_index];
-  float home_x, home_y, home_depth;
-  if (!project(home, size, p, home_x, home_y, home_depth)) return 1.0f;
-  const int ci = int(std::floor(home_x)), cj = int(std::floor(home_y));
-  const float texel = 2.0f / float(size);
-  float sum = 0.0f;
-  for (int dj = -1; dj <= 1; ++dj) {
-    for (int di = -1; di <= 1; ++di) {
-      int i = ci + di, j = cj + dj;
-      if (i >= 0 && j >= 0 && i < size && j < size) {
-        sum += lit(home, size, i, j, home_depth);
-        continue;
-      }
-      // The tap lies beyond the face's edge: send the tap texel's centre as a direction from
-      // the light, find the face it lands on, and compare p's depth in that face there.
-      float ts = (float(i) + 0.5f) * texel - 1.0f, tt = (float(j) + 0.5f) * texel - 1.0f;
-      glm::vec3 tap = home.forward + ts * home.right - tt * home.up;
-      const ShadowFace& face = map.faces[cube_face_of(tap)];
-      float x, y, depth, tx, ty, unused;
-      if (!project(face, size, p, x, y, depth)) {
-        sum += 1.0f;
-        continue;
-      }
-      project(face, size, map.light_position + tap, tx, ty, unused);
-      sum += lit(face, size, std::clamp(int(std::floor(tx)), 0, size - 1),
-                 std::clamp(int(std::floor(ty)), 0, size - 1), depth);
-    }
-  }
-  return sum / 9.0f;
+void ShadowMapSet::refresh_views() {
+  views.resize(maps.size());
+  for (size_t i = 0; i < maps.size(); ++i) views[i] = shadow_map_view(maps[i]);
 }
 
 }  // namespace facet

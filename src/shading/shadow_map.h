@@ -3,12 +3,18 @@
 // lookup that turns them into the visibility V_i of a shaded point. Point lights use a cube of
 // six 90° faces whose PCF taps continue onto the neighbouring face; spot lights one perspective
 // face; directional lights one orthographic face fitted to the scene bounds.
+// The lookup (shadow_visibility, shadow_lookup_point) is shared with the CUDA backend
+// (core/hd.h): it reads a ShadowMapView, plain pointers to the faces' depths.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 #include <vector>
 
+#include "core/hd.h"
 #include "scene/scene.h"
 
 namespace facet {
@@ -42,6 +48,24 @@ struct ShadowMap {
   std::vector<ShadowFace> faces;  // 6 for a point light (+X −X +Y −Y +Z −Z), else 1
 };
 
+// A ShadowMap as the lookup reads it; valid while the map's faces are not redrawn or resized.
+struct ShadowFaceView {
+  glm::mat4 view_projection{1.0f};
+  glm::vec3 forward{0.0f}, right{0.0f}, up{0.0f};
+  const float* depth = nullptr;
+  const uint8_t* tile_drawn = nullptr;
+  int tiles_x = 0;
+};
+struct ShadowMapView {
+  LightType type = LightType::kPoint;
+  int size = 0;
+  glm::vec3 light_position{0.0f};
+  float texel_size = 0.0f;
+  int face_count = 0;
+  ShadowFaceView faces[6];
+};
+ShadowMapView shadow_map_view(const ShadowMap& map);
+
 // The faces (matrices, no depth yet) of one light's map, fitted to the scene's world bounds.
 ShadowMap plan_shadow_map(const Light& light, int size, glm::vec3 bounds_min, glm::vec3 bounds_max);
 
@@ -52,9 +76,93 @@ constexpr float kShadowBiasSlope = 2.0f;
 constexpr float kShadowBiasConstantPerspective = 2e-5f;
 constexpr float kShadowBiasConstantOrthographic = 2e-4f;
 
+namespace shadow_detail {
+
+// Depth of p in a face and its texel position (x right, y down, in texels); false when p is
+// outside the face's frustum depth range, or so far off the map (or NaN: a broken coordinate)
+// that its texel would not fit an int — a point off the map is lit either way. x and y are
+// always set, to 0 when false.
+FACET_HD inline bool project(const ShadowFaceView& face, int size, glm::vec3 p, float& x, float& y,
+                             float& depth) {
+  x = y = 0.0f;
+  depth = 1.0f;
+  glm::vec4 c = face.view_projection * glm::vec4(p, 1.0f);
+  if (!(c.w > 0.0f)) return false;
+  float inv_w = 1.0f / c.w;
+  const float px = (c.x * inv_w * 0.5f + 0.5f) * float(size);
+  const float py = (0.5f - c.y * inv_w * 0.5f) * float(size);
+  constexpr float kFarOff = 1 << 30;  // texels; the map has at most 16384 on a side
+  if (!(std::abs(px) < kFarOff && std::abs(py) < kFarOff)) return false;
+  x = px;
+  y = py;
+  depth = c.z * inv_w * 0.5f + 0.5f;
+  return depth <= 1.0f;
+}
+
+// 1 when the texel (i, j) of the face holds nothing nearer than `depth`; taps off the map see
+// no occluder.
+FACET_HD inline float lit(const ShadowFaceView& face, int size, int i, int j, float depth) {
+  if (i < 0 || j < 0 || i >= size || j >= size) return 1.0f;
+  if (!face.tile_drawn[size_t(j / kShadowTile) * face.tiles_x + i / kShadowTile]) return 1.0f;
+  return face.depth[size_t(j) * size + i] >= depth ? 1.0f : 0.0f;
+}
+
+FACET_HD inline int cube_face_of(glm::vec3 d) {
+  glm::vec3 a = glm::abs(d);
+  if (a.x >= a.y && a.x >= a.z) return d.x >= 0.0f ? 0 : 1;
+  if (a.y >= a.z) return d.y >= 0.0f ? 2 : 3;
+  return d.z >= 0.0f ? 4 : 5;
+}
+
+}  // namespace shadow_detail
+
 // Visibility in [0, 1] of world point p: the fraction of 3×3 taps around its texel whose stored
 // depth is not nearer the light than p.
-float shadow_visibility(const ShadowMap& map, glm::vec3 p);
+FACET_HD inline float shadow_visibility(const ShadowMapView& map, glm::vec3 p) {
+  using namespace shadow_detail;
+  const int size = map.size;
+  if (map.type != LightType::kPoint) {
+    float x, y, depth;
+    if (!project(map.faces[0], size, p, x, y, depth)) return 1.0f;
+    int i = int(std::floor(x)), j = int(std::floor(y));
+    float sum = 0.0f;
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di) sum += lit(map.faces[0], size, i + di, j + dj, depth);
+    return sum / 9.0f;
+  }
+  // Cube: find p's texel on its face, then send each tap along the face's axes as a direction
+  // from the light, so a tap beyond the face's edge lands on the neighbouring face.
+  glm::vec3 d = p - map.light_position;
+  const ShadowFaceView& home = map.faces[cube_face_of(d)];
+  float home_x, home_y, home_depth;
+  if (!project(home, size, p, home_x, home_y, home_depth)) return 1.0f;
+  const int ci = int(std::floor(home_x)), cj = int(std::floor(home_y));
+  const float texel = 2.0f / float(size);
+  float sum = 0.0f;
+  for (int dj = -1; dj <= 1; ++dj) {
+    for (int di = -1; di <= 1; ++di) {
+      int i = ci + di, j = cj + dj;
+      if (i >= 0 && j >= 0 && i < size && j < size) {
+        sum += lit(home, size, i, j, home_depth);
+        continue;
+      }
+      // The tap lies beyond the face's edge: send the tap texel's centre as a direction from
+      // the light, find the face it lands on, and compare p's depth in that face there.
+      float ts = (float(i) + 0.5f) * texel - 1.0f, tt = (float(j) + 0.5f) * texel - 1.0f;
+      glm::vec3 tap = home.forward + ts * home.right - tt * home.up;
+      const ShadowFaceView& face = map.faces[cube_face_of(tap)];
+      float x, y, depth, tx, ty, unused;
+      if (!project(face, size, p, x, y, depth)) {
+        sum += 1.0f;
+        continue;
+      }
+      project(face, size, map.light_position + tap, tx, ty, unused);
+      sum += lit(face, size, std::clamp(int(std::floor(tx)), 0, size - 1),
+                 std::clamp(int(std::floor(ty)), 0, size - 1), depth);
+    }
+  }
+  return sum / 9.0f;
+}
 
 // Where a surface point with unit normal n is looked up: moved along n by kShadowNormalOffset
 // texels (half a texel) scaled by sin(angle between n and l). Slope-scaled depth bias alone leaves
@@ -62,14 +170,32 @@ float shadow_visibility(const ShadowMap& map, glm::vec3 p);
 // moving the point off the surface by a texel's width, most where the light grazes, removes it
 // without detaching contact shadows.
 constexpr float kShadowNormalOffset = 0.5f;
-glm::vec3 shadow_lookup_point(const ShadowMap& map, glm::vec3 p, glm::vec3 n);
+FACET_HD inline glm::vec3 shadow_lookup_point(const ShadowMapView& map, glm::vec3 p, glm::vec3 n) {
+  glm::vec3 l;
+  float texel = map.texel_size;
+  if (map.type == LightType::kDirectional) {
+    l = -map.faces[0].forward;
+  } else {
+    glm::vec3 d = map.light_position - p;
+    float distance = glm::length(d);
+    if (!(distance > 0.0f)) return p;
+    l = d / distance;
+    texel *= distance;
+  }
+  float cos_angle = std::clamp(glm::dot(n, l), -1.0f, 1.0f);
+  float sin_angle = std::sqrt(1.0f - cos_angle * cos_angle);
+  return p + n * (kShadowNormalOffset * texel * sin_angle);
+}
 
-// One map per light of the scene, as a ShadowSource.
+// One map per light of the scene, as a ShadowSource. `views` must be refreshed (refresh_views)
+// whenever the maps are redrawn.
 class ShadowMapSet : public ShadowSource {
  public:
   std::vector<ShadowMap> maps;
+  std::vector<ShadowMapView> views;
+  void refresh_views();
   float visibility(size_t light, glm::vec3 p, glm::vec3 n) const override {
-    return shadow_visibility(maps[light], shadow_lookup_point(maps[light], p, n));
+    return shadow_visibility(views[light], shadow_lookup_point(views[light], p, n));
   }
 };
 

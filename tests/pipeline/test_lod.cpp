@@ -26,17 +26,18 @@ UvGradient gradient_of(glm::vec2 uv_x, glm::vec2 uv_y, double w = 1.0) {
   std::vector<TriangleSetup> setups = scene.setup(&attributes);
   EXPECT_EQ(setups.size(), 1u);
   PixelBarycentrics pb = interpolate_pixel(setups[0], attributes[0], 10, 20);
-  return uv_gradient(scene.vertices, scene.triangles[0], pb);
+  return uv_gradient(scene.vertices.uv.data(), scene.triangles[0], pb);
 }
 
-Texture texture_of_size(int width, int height) {
-  Texture texture;
-  texture.levels.push_back(TextureLevel{width, height, {}});
+TextureView texture_of_size(int width, int height) {
+  TextureView texture;
+  texture.levels[0] = {nullptr, width, height};
+  texture.level_count = 1;
   return texture;
 }
 
 TEST(Lod, IsotropicFootprint) {
-  Texture texture = texture_of_size(256, 256);
+  TextureView texture = texture_of_size(256, 256);
   // 1 UV unit over 64 pixels on a 256-texel texture: 4 texels per pixel, λ = 2.
   for (double w : {1.0, 3.0}) {
     UvGradient g = gradient_of({1.0f, 0.0f}, {0.0f, 1.0f}, w);
@@ -52,13 +53,13 @@ TEST(Lod, IsotropicFootprint) {
 }
 
 TEST(Lod, NonSquareTextureScalesEachAxis) {
-  Texture texture = texture_of_size(512, 64);
+  TextureView texture = texture_of_size(512, 64);
   // ∂u/∂x = 1/64 → 8 texels along u; ∂v/∂y = 1/64 → 1 texel along v: ρ = 8, λ = 3.
   EXPECT_NEAR(texture_lod(texture, gradient_of({1, 0}, {0, 1})), 3.0, 0.01);
 }
 
 TEST(Lod, AnisotropicProbesAndLevel) {
-  Texture texture = texture_of_size(256, 256);
+  TextureView texture = texture_of_size(256, 256);
   // ρx = 2·256/64 = 8 texels, ρy = 0.5·256/64 = 2: ratio 4 → 4 probes at λ = log2(8/4) = 1.
   UvGradient g = gradient_of({2.0f, 0.0f}, {0.0f, 0.5f});
   AnisotropicFootprint f = anisotropic_footprint(texture, g, 16);

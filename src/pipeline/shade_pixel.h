@@ -1,0 +1,101 @@
+// What the shade stage computes for one pixel, and the alpha test of the masked raster path, as
+// functions of plain arrays: the CPU stages (shade.cpp, raster.cpp) and the CUDA kernels
+// (src/cuda/) run this same source (core/hd.h) on their own copies of the frame's data.
+#pragma once
+
+#include <glm/geometric.hpp>
+
+#include "core/hd.h"
+#include "pipeline/frame_data.h"
+#include "pipeline/interpolate.h"
+#include "shading/lighting.h"
+
+namespace facet {
+
+// The frame's vertex outputs, triangles, materials, textures and lights, as pointers.
+struct ShadingData {
+  const glm::vec3* world = nullptr;    // VertexBuffer::world (null in depth-only passes)
+  const glm::vec3* normal = nullptr;   // VertexBuffer::normal
+  const glm::vec4* tangent = nullptr;  // VertexBuffer::tangent
+  const glm::vec2* uv = nullptr;       // VertexBuffer::uv
+  const SourceTriangle* sources = nullptr;
+  const TriangleAttributes* attributes = nullptr;  // by TriangleSetup index
+  const Material* materials = nullptr;
+  const TextureView* textures = nullptr;
+  const Light* lights = nullptr;
+  int light_count = 0;
+  glm::vec3 ambient{0.0f};
+  glm::vec3 eye{0.0f};
+  TextureFilter filter = TextureFilter::kTrilinear;
+  int anisotropy = 1;
+};
+
+// SPEC §4 alpha test, once per pixel at its centre (clamped onto the triangle), like shading.
+FACET_HD inline bool alpha_passes(const ShadingData& d, uint32_t id, const TriangleSetup& t, int x,
+                                  int y) {
+  const TriangleAttributes& attributes = d.attributes[id];
+  const SourceTriangle& source = d.sources[attributes.source];
+  const PixelBarycentrics pb = interpolate_pixel(t, attributes, x, y);
+  const glm::vec2 uv = interpolate_vertex(d.uv, source, pb.b);
+  return material_alpha(d.materials[source.material], d.textures, uv, uv_gradient(d.uv, source, pb),
+                        d.filter, d.anisotropy) >= 0.5f;
+}
+
+// The linear radiance of triangle `id` seen at the centre of pixel (x, y); V_i from visibility.
+template <typename Visibility>
+FACET_HD glm::vec3 shade_triangle_at(const ShadingData& d, const TriangleSetup& t, uint32_t id,
+                                     int x, int y, Visibility&& visibility) {
+  const TriangleAttributes& attributes = d.attributes[id];
+  const SourceTriangle& source = d.sources[attributes.source];
+  const PixelBarycentrics pb = interpolate_pixel(t, attributes, x, y);
+  const glm::vec3 position = interpolate_vertex(d.world, source, pb.b);
+  const glm::vec3 normal = interpolate_vertex(d.normal, source, pb.b);
+  const glm::vec2 uv = interpolate_vertex(d.uv, source, pb.b);
+  const UvGradient gradient = uv_gradient(d.uv, source, pb);
+
+  const Material& material = d.materials[source.material];
+  SurfaceSample surface =
+      evaluate_material(material, d.textures, uv, gradient, d.filter, d.anisotropy);
+  surface.position = position;
+  float length = glm::length(normal);
+  surface.normal = length > 0.0f ? normal / length : glm::vec3(0.0f, 1.0f, 0.0f);
+  if (material.map_normal >= 0) {
+    glm::vec3 texel = glm::vec3(
+        sample_texture(d.textures[material.map_normal], uv, gradient, d.filter, d.anisotropy));
+    surface.normal = perturb_normal(surface.normal, interpolate_vertex(d.tangent, source, pb.b),
+                                    texel, material.bump_multiplier);
+  }
+  // A back face (kept by cull none or front) is lit from the side the viewer sees (SPEC §4).
+  if (attributes.back_facing) surface.normal = -surface.normal;
+  glm::vec3 to_eye = d.eye - position;
+  float eye_distance = glm::length(to_eye);
+  surface.to_eye = eye_distance > 0.0f ? to_eye / eye_distance : surface.normal;
+  return shade_blinn_phong(surface, d.lights, d.light_count, d.ambient, visibility);
+}
+
+// The MSAA average of SPEC §4 for a pixel whose samples hold the triangle ids `ids`: each distinct
+// triangle is shaded once, at the pixel centre, and weighted by its sample count; overdraw costs
+// nothing because only visible triangles are in the visibility buffer.
+template <typename Visibility>
+FACET_HD glm::vec3 shade_visible_pixel(const ShadingData& d, const TriangleSetup* triangles,
+                                       const uint32_t* ids, int samples, int x, int y,
+                                       glm::vec3 background, Visibility&& visibility) {
+  glm::vec3 sum(0.0f);
+  uint32_t done[8];
+  int done_count = 0;
+  for (int s = 0; s < samples; ++s) {
+    const uint32_t id = ids[s];
+    bool seen = false;
+    for (int k = 0; k < done_count; ++k) seen = seen || done[k] == id;
+    if (seen) continue;
+    done[done_count++] = id;
+    int count = 0;
+    for (int r = s; r < samples; ++r) count += ids[r] == id;
+    const glm::vec3 colour =
+        id == kNoTriangle ? background : shade_triangle_at(d, triangles[id], id, x, y, visibility);
+    sum += colour * float(count);
+  }
+  return sum / float(samples);
+}
+
+}  // namespace facet
