@@ -1,204 +1,33 @@
-// Setup stage: SourceTriangles in clip space → TriangleSetups ready to rasterize.
-// Rejects triangles wholly outside one frustum plane, clips the rest against near and far (and
-// against the guard band where a vertex lies beyond it) in homogeneous space, divides, snaps to
-// the 1/256-pixel grid, culls by the sign of the snapped area and orients the survivors so that
-// their inside is positive. Everything that feeds snapping is deterministic float maths
-// (-ffp-contract=off), so a vertex shared by two triangles snaps to one grid point.
+// Setup stage: SourceTriangles in clip space → TriangleSetups ready to rasterize, by
+// setup_triangle (pipeline/setup_triangle.h) in chunks on the worker threads, joined in
+// submission order.
 #include <algorithm>
-#include <cmath>
 
 #include "parallel/parallel_for.h"
+#include "pipeline/setup_triangle.h"
 #include "pipeline/stages.h"
 
 namespace facet {
 namespace {
 
-struct ClipPoint {
-  glm::vec4 clip;
-  glm::vec3 bary;  // where the point lies in its source triangle
-};
-
-constexpr int kMaxPolygon = 16;  // 3 vertices + at most one more per clipping plane (6)
-
-// Sutherland–Hodgman against the half-space dot(plane, clip) ≥ 0. The intersection point is
-// computed from the inside endpoint towards the outside one, so the two triangles sharing a
-// clipped edge compute the same point bit for bit.
-int clip_polygon(const ClipPoint* in, int count, glm::vec4 plane, ClipPoint* out) {
-  int written = 0;
-  for (int i = 0; i < count; ++i) {
-    const ClipPoint& p = in[i];
-    const ClipPoint& q = in[(i + 1) % count];
-    float dp = glm::dot(plane, p.clip), dq = glm::dot(plane, q.clip);
-    if (dp >= 0.0f) out[written++] = p;
-    if ((dp >= 0.0f) != (dq >= 0.0f)) {
-      const ClipPoint& inside = dp >= 0.0f ? p : q;
-      const ClipPoint& outside = dp >= 0.0f ? q : p;
-      float d_in = dp >= 0.0f ? dp : dq, d_out = dp >= 0.0f ? dq : dp;
-      float t = d_in / (d_in - d_out);
-      out[written].clip = inside.clip + t * (outside.clip - inside.clip);
-      out[written].bary = inside.bary + t * (outside.bary - inside.bary);
-      ++written;
-    }
-  }
-  return written;
-}
-
-int64_t floor_div(int64_t value, int64_t divisor) {
-  int64_t q = value / divisor;
-  return (value % divisor != 0 && (value < 0) != (divisor < 0)) ? q - 1 : q;
-}
-
-struct ScreenVertex {
-  int64_t x, y;  // snapped, subpixel units, y down
-  float z;       // window depth
-  float inv_w;
-  glm::vec3 bary;
-};
-
-// Builds the TriangleSetup and TriangleAttributes of one snapped, non-degenerate, already oriented
-// (area2 > 0) piece. Returns false when it covers no pixel of the image.
-bool build_setup(const ScreenVertex v[3], int64_t area2, const FrameView& view, uint32_t source,
-                 bool back_facing, bool alpha_tested, TriangleSetup& out,
-                 TriangleAttributes& attributes) {
-  int64_t min_x = std::min({v[0].x, v[1].x, v[2].x}), max_x = std::max({v[0].x, v[1].x, v[2].x});
-  int64_t min_y = std::min({v[0].y, v[1].y, v[2].y}), max_y = std::max({v[0].y, v[1].y, v[2].y});
-  // Every sample lies strictly inside its pixel, so the pixels whose area meets the box are
-  // the only candidates.
-  out.min_x = int(std::max<int64_t>(0, floor_div(min_x, kSubpixelScale)));
-  out.min_y = int(std::max<int64_t>(0, floor_div(min_y, kSubpixelScale)));
-  out.max_x = int(std::min<int64_t>(view.width - 1, floor_div(max_x, kSubpixelScale)));
-  out.max_y = int(std::min<int64_t>(view.height - 1, floor_div(max_y, kSubpixelScale)));
-  if (out.min_x > out.max_x || out.min_y > out.max_y) return false;
-
-  out.flags = alpha_tested ? kAlphaTested : 0;
-  int64_t exact_c[3];
-  for (int k = 0; k < 3; ++k) {
-    const ScreenVertex& from = v[(k + 1) % 3];
-    const ScreenVertex& to = v[(k + 2) % 3];
-    int64_t dx = to.x - from.x, dy = to.y - from.y;
-    out.a[k] = int32_t(-dy);
-    out.b[k] = int32_t(dx);
-    exact_c[k] = dy * from.x - dx * from.y;
-    // D3D10 top-left rule, image space with y down and the inside on the positive side: a left
-    // edge runs upwards (dy < 0), a top edge is horizontal and runs rightwards. Samples exactly
-    // on any other edge are out: E ≥ 1 there, i.e. E - 1 ≥ 0.
-    bool top_left = dy < 0 || (dy == 0 && dx > 0);
-    out.c[k] = top_left ? exact_c[k] : exact_c[k] - 1;
-    if (!top_left) out.flags |= kNotTopLeft << k;
-  }
-
-  const int64_t x_ref = depth_reference_x(out), y_ref = depth_reference_y(out);
-  double z_ref = 0, dz_dx = 0, dz_dy = 0;
-  for (int k = 0; k < 3; ++k) {
-    double e = double(int64_t(out.a[k]) * x_ref + int64_t(out.b[k]) * y_ref + exact_c[k]);
-    z_ref += e * v[k].z;
-    dz_dx += double(out.a[k]) * v[k].z;
-    dz_dy += double(out.b[k]) * v[k].z;
-  }
-  out.dz_dx = float(dz_dx / double(area2));
-  out.dz_dy = float(dz_dy / double(area2));
-  double max_slope = std::max(std::abs(dz_dx), std::abs(dz_dy)) / double(area2) * kSubpixelScale;
-  out.z_ref =
-      float(z_ref / double(area2) + view.depth_bias_constant + view.depth_bias_slope * max_slope);
-  attributes.area2 = area2;
-  for (int k = 0; k < 3; ++k) {
-    attributes.inv_w[k] = v[k].inv_w;
-    attributes.source_bary[k] = v[k].bary;
-  }
-  attributes.source = source;
-  attributes.back_facing = back_facing;
-  return true;
-}
-
 SetupCounts setup_range(const VertexBuffer& vertices, const std::vector<SourceTriangle>& triangles,
-                        const FrameView& view, uint32_t begin, uint32_t end,
+                        const SetupParams& params, uint32_t begin, uint32_t end,
                         std::vector<TriangleSetup>& out,
                         std::vector<TriangleAttributes>& out_attributes) {
   out.clear();
   out_attributes.clear();
   SetupCounts counts;
-  const glm::vec4 frustum[6] = {{1, 0, 0, 1},  {-1, 0, 0, 1}, {0, 1, 0, 1},
-                                {0, -1, 0, 1}, {0, 0, 1, 1},  {0, 0, -1, 1}};
-  // The guard band as clip planes: x_ndc within ±(1 + 2G/W) keeps x within G pixels of the
-  // image.
-  float gx = 1.0f + 2.0f * kGuardBandPixels / float(view.width);
-  float gy = 1.0f + 2.0f * kGuardBandPixels / float(view.height);
-  const glm::vec4 guard[4] = {{-1, 0, 0, gx}, {1, 0, 0, gx}, {0, -1, 0, gy}, {0, 1, 0, gy}};
-  const float width = float(view.width), height = float(view.height);
-
   for (uint32_t t = begin; t < end; ++t) {
     const SourceTriangle& tri = triangles[t];
-    ClipPoint polygon[kMaxPolygon], scratch[kMaxPolygon];
-    for (int k = 0; k < 3; ++k) {
-      polygon[k].clip = vertices.clip[tri.v[k]];
-      polygon[k].bary = glm::vec3(k == 0, k == 1, k == 2);
-    }
-    bool outside = false;
-    for (const glm::vec4& plane : frustum) {
-      outside = outside || (glm::dot(plane, polygon[0].clip) < 0.0f &&
-                            glm::dot(plane, polygon[1].clip) < 0.0f &&
-                            glm::dot(plane, polygon[2].clip) < 0.0f);
-    }
-    // A vertex with NaN or infinite coordinates has no place on the screen.
-    for (int k = 0; k < 3; ++k)
-      for (int c = 0; c < 4; ++c) outside = outside || !std::isfinite(polygon[k].clip[c]);
-    if (outside) continue;
-
-    int count = 3;
-    auto clip_against = [&](glm::vec4 plane) {
-      bool needed = false;
-      for (int k = 0; k < count; ++k) needed = needed || glm::dot(plane, polygon[k].clip) < 0.0f;
-      if (!needed) return;
-      count = clip_polygon(polygon, count, plane, scratch);
-      std::copy(scratch, scratch + count, polygon);
-    };
-    clip_against(frustum[4]);  // near: z ≥ -w, which also makes w ≥ near > 0
-    clip_against(frustum[5]);  // far
-    for (const glm::vec4& plane : guard) clip_against(plane);
-    if (count < 3) continue;
-
-    ScreenVertex screen[kMaxPolygon];
-    bool representable = true;
-    for (int k = 0; k < count; ++k) {
-      const glm::vec4& c = polygon[k].clip;
-      float inv_w = 1.0f / c.w;
-      float x = (c.x * inv_w * 0.5f + 0.5f) * width;
-      float y = (0.5f - c.y * inv_w * 0.5f) * height;  // image y runs down
-      // Clipping keeps every point within the guard band, less than 2^21 pixels from the image
-      // (kGuardBandPixels). Only float overflow on the way there (clip coordinates near FLT_MAX,
-      // whose plane distances overflow to inf, making t NaN) breaks that; such a piece would
-      // overflow the 64-bit edge functions, so it is dropped, not snapped.
-      representable = representable && std::abs(x) < 2.0f * kGuardBandPixels &&
-                      std::abs(y) < 2.0f * kGuardBandPixels && c.w > 0.0f;
-      screen[k].x = std::llround(double(x) * kSubpixelScale);
-      screen[k].y = std::llround(double(y) * kSubpixelScale);
-      screen[k].z = c.z * inv_w * 0.5f + 0.5f;
-      screen[k].inv_w = inv_w;
-      screen[k].bary = polygon[k].bary;
-    }
-    if (!representable) continue;
-
-    bool survived = false;
-    for (int k = 1; k + 1 < count; ++k) {
-      ScreenVertex v[3] = {screen[0], screen[k], screen[k + 1]};
-      int64_t area2 = (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[2].x - v[0].x) * (v[1].y - v[0].y);
-      if (area2 == 0) continue;  // degenerate: covers nothing
-      // Counter-clockwise in NDC (y up) is a negative area with y down; mirroring flips it.
-      bool front = (area2 < 0) != tri.mirrored;
-      if ((view.cull == CullMode::kBack && !front) || (view.cull == CullMode::kFront && front))
-        continue;
-      if (area2 < 0) {
-        std::swap(v[1], v[2]);
-        area2 = -area2;
-      }
-      survived = true;
-      TriangleSetup setup;
-      TriangleAttributes attributes;
-      if (build_setup(v, area2, view, t, !front, tri.alpha_tested, setup, attributes)) {
-        out.push_back(setup);
-        out_attributes.push_back(attributes);
-      }
-    }
+    const glm::vec4 clip[3] = {vertices.clip[tri.v[0]], vertices.clip[tri.v[1]],
+                               vertices.clip[tri.v[2]]};
+    TriangleSetup pieces[kMaxPieces];
+    TriangleAttributes attributes[kMaxPieces];
+    bool survived;
+    const int n = setup_triangle(clip, tri.mirrored, tri.alpha_tested, t, params, pieces,
+                                 attributes, survived);
+    out.insert(out.end(), pieces, pieces + n);
+    out_attributes.insert(out_attributes.end(), attributes, attributes + n);
     counts.after_cull += survived;
   }
   counts.after_clip = out.size();
@@ -206,6 +35,10 @@ SetupCounts setup_range(const VertexBuffer& vertices, const std::vector<SourceTr
 }
 
 }  // namespace
+
+SetupParams setup_params(const FrameView& view) {
+  return {view.width, view.height, view.cull, view.depth_bias_constant, view.depth_bias_slope};
+}
 
 SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTriangle>& triangles,
                       const FrameView& view, int threads, SetupChunks& chunks,
@@ -218,10 +51,11 @@ SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTria
     chunks.attribute_pieces.resize(count);
   }
   chunks.counts.assign(count, SetupCounts{});
+  const SetupParams params = setup_params(view);
   parallel_for(count, threads, [&](int c) {
     uint32_t begin = uint32_t(c) * kChunk;
     uint32_t end = uint32_t(std::min<size_t>(triangles.size(), size_t(begin) + kChunk));
-    chunks.counts[c] = setup_range(vertices, triangles, view, begin, end, chunks.pieces[c],
+    chunks.counts[c] = setup_range(vertices, triangles, params, begin, end, chunks.pieces[c],
                                    chunks.attribute_pieces[c]);
   });
   // Joined in chunk order, the pieces keep submission order: ids are the same for any thread

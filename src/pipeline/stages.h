@@ -5,7 +5,9 @@
 #include <glm/mat4x4.hpp>
 
 #include "pipeline/frame_data.h"
+#include "pipeline/setup_triangle.h"
 #include "pipeline/shade_pixel.h"
+#include "pipeline/vertex_transform.h"
 #include "scene/scene.h"
 #include "shading/shadow_map.h"
 
@@ -34,6 +36,7 @@ struct SetupCounts {
 
 // vertex.cpp: transforms the vertices of every object not wholly outside the view and lists
 // their triangles, in blocks spread over `threads` threads.
+ObjectTransform object_transform(const glm::mat4& model);
 void run_vertex(const SceneData& scene, const FrameView& view, int threads, VertexBuffer& vertices,
                 std::vector<SourceTriangle>& triangles);
 
@@ -45,6 +48,7 @@ struct SetupChunks {
   std::vector<std::vector<TriangleAttributes>> attribute_pieces;
   std::vector<SetupCounts> counts;
 };
+SetupParams setup_params(const FrameView& view);
 SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTriangle>& triangles,
                       const FrameView& view, int threads, SetupChunks& chunks,
                       std::vector<TriangleSetup>& out, std::vector<TriangleAttributes>& attributes);

@@ -34,6 +34,15 @@ bool outside_view(const Object& object, const glm::mat4& view_projection) {
 
 }  // namespace
 
+ObjectTransform object_transform(const glm::mat4& model) {
+  ObjectTransform o;
+  o.model = model;
+  o.linear = glm::mat3(model);
+  o.normal_matrix = glm::transpose(glm::inverse(o.linear));
+  o.mirrored = glm::determinant(o.linear) < 0.0f;
+  return o;
+}
+
 void run_vertex(const SceneData& scene, const FrameView& view, int threads, VertexBuffer& vertices,
                 std::vector<SourceTriangle>& triangles) {
   // Each object's vertices and triangles start where the previous object's end; the work is cut
@@ -70,38 +79,32 @@ void run_vertex(const SceneData& scene, const FrameView& view, int threads, Vert
     const Block& block = blocks[index];
     const Object& object = *block.object;
     const MeshGeometry& mesh = *object.geometry;
-    const glm::mat3 linear(object.model);
-    const bool mirrored = glm::determinant(linear) < 0.0f;
+    const ObjectTransform transform = object_transform(object.model);
     if (!block.vertices) {
       for (size_t i = block.begin; i < block.end; ++i) {
         SourceTriangle& tri = triangles[block.triangle_base + i];
         for (int k = 0; k < 3; ++k)
           tri.v[k] = uint32_t(block.vertex_base + mesh.indices[i * 3 + k]);
         tri.material = uint32_t(object.materials[mesh.triangle_material[i]]);
-        tri.mirrored = mirrored;
+        tri.mirrored = transform.mirrored;
         tri.alpha_tested = scene.materials[tri.material].alpha_tested();
       }
       return;
     }
-    // Normals transform by the inverse transpose so that they stay perpendicular to the surface
-    // under non-uniform scale.
-    const glm::mat3 normal_matrix = glm::transpose(glm::inverse(linear));
     for (size_t i = block.begin; i < block.end; ++i) {
       const size_t v = block.vertex_base + i;
-      glm::vec4 world = object.model * glm::vec4(mesh.positions[i], 1.0f);
-      vertices.clip[v] = view.view_projection * world;
       vertices.uv[v] = mesh.uvs[i];
-      if (view.depth_only) continue;
-      vertices.world[v] = glm::vec3(world);
-      glm::vec3 n = normal_matrix * mesh.normals[i];
-      float length = glm::length(n);
-      vertices.normal[v] = length > 0.0f ? n / length : n;
-      // A tangent is a direction in the surface, so it transforms by M itself; mirroring flips
-      // which side cross(N, T) falls on, hence the handedness.
-      glm::vec3 t = linear * glm::vec3(mesh.tangents[i]);
-      float t_length = glm::length(t);
-      vertices.tangent[v] = glm::vec4(t_length > 0.0f ? t / t_length : t,
-                                      mirrored ? -mesh.tangents[i].w : mesh.tangents[i].w);
+      if (view.depth_only) {
+        vertices.clip[v] =
+            view.view_projection * (object.model * glm::vec4(mesh.positions[i], 1.0f));
+        continue;
+      }
+      const TransformedVertex out = transform_vertex(
+          transform, view.view_projection, mesh.positions[i], mesh.normals[i], mesh.tangents[i]);
+      vertices.clip[v] = out.clip;
+      vertices.world[v] = out.world;
+      vertices.normal[v] = out.normal;
+      vertices.tangent[v] = out.tangent;
     }
   });
 }

@@ -1,0 +1,76 @@
+// The resolve of one output pixel (SPEC §4), shared by the CPU resolve stage (resolve.cpp) and
+// the CUDA backend (core/hd.h): averages the pixel's ssaa×ssaa block of shaded colours in linear
+// space, applies exposure, clamps to [0,1] and encodes with the exact sRGB transfer function,
+// rounded to 8 bits; its depth is the nearest covered sample of the block, 1 where none is.
+#pragma once
+
+#include <cstdint>
+#include <glm/vec3.hpp>
+
+#include "core/hd.h"
+
+namespace facet {
+
+// The 8-bit sRGB encoding of clamp(L, 0, 1), rounded to nearest: code k is output exactly when
+// L lies in [t(k-1), t(k)), where t(k) is the linear value whose exact encoding is (k+0.5)/255.
+// Comparing with these 255 thresholds gives the correctly rounded code of the exact
+// IEC 61966-2-1 curve with no pow() per pixel. A 4096-bucket table gives the code at the start
+// of L's bucket; the curve's slope never exceeds 12.92, i.e. 12.92·255 < 4096 codes per unit,
+// so at most one threshold falls inside a bucket and one comparison finishes the job.
+struct SrgbTables {
+  static constexpr int kBuckets = 4096;
+  float threshold[256];
+  uint8_t bucket_code[kBuckets];
+};
+const SrgbTables& srgb_tables();  // built once, on first use
+
+FACET_HD inline uint8_t srgb_encode(const SrgbTables& tables, float linear) {
+  if (!(linear > 0.0f)) return 0;  // also NaN
+  if (linear >= 1.0f) return 255;
+  int code = tables.bucket_code[int(linear * SrgbTables::kBuckets)];
+  return uint8_t(code + (linear >= tables.threshold[code] ? 1 : 0));
+}
+
+// Where resolve_pixel reads and writes: the sample grid (grid_width pixels a row, `samples`
+// depths per pixel) and the output rows of `width` pixels.
+struct ResolveTarget {
+  const glm::vec3* linear_in;  // per sample-grid pixel
+  const float* depth_in;       // per sample
+  int grid_width, samples, ssaa, width;
+  float exposure;
+  const SrgbTables* srgb;
+  uint8_t* rgba8;     // 4 per output pixel
+  float* depth;       // 1 per output pixel
+  float* linear_out;  // 3 per output pixel, or null
+};
+
+FACET_HD inline void resolve_pixel(const ResolveTarget& r, int x, int y) {
+  const int samples = r.samples, ssaa = r.ssaa;
+  glm::vec3 sum(0.0f);
+  float nearest = 1.0f;
+  for (int sy = 0; sy < ssaa; ++sy) {
+    for (int sx = 0; sx < ssaa; ++sx) {
+      const size_t p = size_t(y * ssaa + sy) * r.grid_width + size_t(x * ssaa + sx);
+      sum += r.linear_in[p];
+      for (int s = 0; s < samples; ++s) {
+        const float d = r.depth_in[p * samples + s];
+        nearest = d < nearest ? d : nearest;
+      }
+    }
+  }
+  // ssaa = 1 divides by 1: the colour passes unchanged.
+  const glm::vec3 colour = ssaa == 1 ? sum : sum * (1.0f / float(ssaa * ssaa));
+  const size_t o = size_t(y) * r.width + x;
+  if (r.linear_out) {
+    r.linear_out[o * 3 + 0] = colour.r;
+    r.linear_out[o * 3 + 1] = colour.g;
+    r.linear_out[o * 3 + 2] = colour.b;
+  }
+  r.rgba8[o * 4 + 0] = srgb_encode(*r.srgb, colour.r * r.exposure);
+  r.rgba8[o * 4 + 1] = srgb_encode(*r.srgb, colour.g * r.exposure);
+  r.rgba8[o * 4 + 2] = srgb_encode(*r.srgb, colour.b * r.exposure);
+  r.rgba8[o * 4 + 3] = 255;
+  r.depth[o] = nearest;
+}
+
+}  // namespace facet
