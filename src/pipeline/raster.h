@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <type_traits>
 
+#include "core/hd.h"
 #include "pipeline/frame_data.h"
 
 namespace facet {
@@ -24,17 +25,52 @@ constexpr int kRasterBlock = 8;
 // would have been given — so that it can be tested with SIMD (depth_span.h). NoSpan: never.
 struct NoSpan {};
 
+// The exact maths of coverage and depth, shared with the CUDA raster (core/hd.h), which evaluates
+// them per pixel where the walk below steps them; both give the same bits.
+constexpr int64_t kSampleUnit = kSubpixelScale / 16;  // pattern offsets are in 1/16 pixel
+
+// Window depth at the centre of pixel (x, y): the row's depth, then the step along the row.
+FACET_HD inline float depth_row(const TriangleSetup& t, int y) {
+  return t.z_ref +
+         t.dz_dy * float(int64_t(y) * kSubpixelScale + kSubpixelScale / 2 - depth_reference_y(t));
+}
+FACET_HD inline float depth_in_row(const TriangleSetup& t, float z_row, int x) {
+  return z_row +
+         t.dz_dx * float(int64_t(x) * kSubpixelScale + kSubpixelScale / 2 - depth_reference_x(t));
+}
+// What sample s adds to the pixel centre's depth.
+FACET_HD inline float sample_depth_offset(const TriangleSetup& t, const SamplePattern& pattern,
+                                          int s) {
+  return t.dz_dx * float(pattern.offset[s][0] * kSampleUnit) +
+         t.dz_dy * float(pattern.offset[s][1] * kSampleUnit);
+}
+// Bit s set when sample s of pixel (x, y) is inside t (all three biased edges ≥ 0).
+FACET_HD inline unsigned sample_coverage(const TriangleSetup& t, int x, int y,
+                                         const SamplePattern& pattern) {
+  const int64_t px = int64_t(x) * kSubpixelScale + kSubpixelScale / 2;
+  const int64_t py = int64_t(y) * kSubpixelScale + kSubpixelScale / 2;
+  unsigned mask = 0;
+  for (int s = 0; s < pattern.count; ++s) {
+    const int64_t sx = px + pattern.offset[s][0] * kSampleUnit;
+    const int64_t sy = py + pattern.offset[s][1] * kSampleUnit;
+    bool inside = true;
+    for (int k = 0; k < 3; ++k)
+      inside = inside && int64_t(t.a[k]) * sx + int64_t(t.b[k]) * sy + t.c[k] >= 0;
+    mask |= unsigned(inside) << s;
+  }
+  return mask;
+}
+
 template <typename PixelTest, typename Visit, typename Span = NoSpan>
-inline void rasterize_triangle(const TriangleSetup& t, int x0, int y0, int x1, int y1,
-                               const SamplePattern& pattern, PixelTest&& pixel_passes,
-                               Visit&& visit, Span&& span = NoSpan{}) {
+FACET_HD inline void rasterize_triangle(const TriangleSetup& t, int x0, int y0, int x1, int y1,
+                                        const SamplePattern& pattern, PixelTest&& pixel_passes,
+                                        Visit&& visit, Span&& span = NoSpan{}) {
   constexpr bool kSpans = !std::is_same_v<std::decay_t<Span>, NoSpan>;
   x0 = std::max(x0, t.min_x);
   x1 = std::min(x1, t.max_x);
   y0 = std::max(y0, t.min_y);
   y1 = std::min(y1, t.max_y);
   if (x0 > x1 || y0 > y1) return;
-  constexpr int64_t kSampleUnit = kSubpixelScale / 16;  // pattern offsets are in 1/16 pixel
   const int samples = pattern.count;
   // Edge values (with bias) at the centre of pixel (x0, y0), stepped exactly by whole pixels;
   // each sample adds its constant offset. Depth comes from the plane at each pixel, never
@@ -47,13 +83,13 @@ inline void rasterize_triangle(const TriangleSetup& t, int x0, int y0, int x1, i
   for (int s = 0; s < samples; ++s) {
     int64_t ox = pattern.offset[s][0] * kSampleUnit, oy = pattern.offset[s][1] * kSampleUnit;
     for (int k = 0; k < 3; ++k) sample_offset[s][k] = int64_t(t.a[k]) * ox + int64_t(t.b[k]) * oy;
-    depth_offset[s] = t.dz_dx * float(ox) + t.dz_dy * float(oy);
+    depth_offset[s] = sample_depth_offset(t, pattern, s);
   }
   const int64_t step_x[3] = {int64_t(t.a[0]) * kSubpixelScale, int64_t(t.a[1]) * kSubpixelScale,
                              int64_t(t.a[2]) * kSubpixelScale};
   const int64_t step_y[3] = {int64_t(t.b[0]) * kSubpixelScale, int64_t(t.b[1]) * kSubpixelScale,
                              int64_t(t.b[2]) * kSubpixelScale};
-  const int64_t x_ref = depth_reference_x(t), y_ref = depth_reference_y(t);
+  const int64_t x_ref = depth_reference_x(t);
   // How far an edge value can rise or fall from a block's first pixel centre to any sample of the
   // block: the block's extent along the edge's gradient plus the sample offsets.
   int64_t block_rise[3], block_fall[3];
@@ -86,8 +122,7 @@ inline void rasterize_triangle(const TriangleSetup& t, int x0, int y0, int x1, i
       for (int y = by; y <= by1; ++y) {
         int64_t e0 = e_block[0] + step_y[0] * (y - by), e1 = e_block[1] + step_y[1] * (y - by),
                 e2 = e_block[2] + step_y[2] * (y - by);
-        const float z_row =
-            t.z_ref + t.dz_dy * float(cy - y_ref + int64_t(y - y0) * kSubpixelScale);
+        const float z_row = depth_row(t, y);
         if constexpr (kSpans) {
           if (inside && samples == 1) {
             span(bx, bx1, y, z_row, int32_t(cx - x_ref + int64_t(bx - x0) * kSubpixelScale),
@@ -107,7 +142,7 @@ inline void rasterize_triangle(const TriangleSetup& t, int x0, int y0, int x1, i
             }
           }
           if (mask && pixel_passes(x, y)) {
-            const float z = z_row + t.dz_dx * float(cx - x_ref + int64_t(x - x0) * kSubpixelScale);
+            const float z = depth_in_row(t, z_row, x);
             for (int s = 0; s < samples; ++s)
               if (mask & (1u << s)) visit(x, y, s, z + depth_offset[s]);
           }
@@ -122,8 +157,8 @@ inline void rasterize_triangle(const TriangleSetup& t, int x0, int y0, int x1, i
 
 // Every covered sample, with no per-pixel test.
 template <typename Visit>
-inline void rasterize_triangle(const TriangleSetup& t, int x0, int y0, int x1, int y1,
-                               const SamplePattern& pattern, Visit&& visit) {
+FACET_HD inline void rasterize_triangle(const TriangleSetup& t, int x0, int y0, int x1, int y1,
+                                        const SamplePattern& pattern, Visit&& visit) {
   rasterize_triangle(
       t, x0, y0, x1, y1, pattern, [](int, int) { return true; }, visit);
 }

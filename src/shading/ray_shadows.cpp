@@ -12,6 +12,7 @@
 #include <string>
 
 #include "shading/lighting.h"
+#include "shading/shadow_ray.h"
 
 #if FACET_HAVE_EMBREE
 #include <embree3/rtcore.h>
@@ -30,17 +31,6 @@ float alpha_at(const Material& m, const TextureView* textures, glm::vec2 uv) {
 
 // Alpha-tested triangles are cut where alpha < 0.5 (SPEC §4).
 constexpr float kAlphaCutoff = 0.5f;
-
-// The ray's origin is lifted off the surface by kOffsetScale × the scene's size (the larger of
-// its bounding-box diagonal and its largest coordinate). The shaded point comes from interpolated
-// float attributes, so it lies off its triangle's plane by a few ulps of its coordinates (~1e-7
-// relative); 1e-4 clears that a thousandfold while staying far below any feature a shadow should
-// keep (1 mm on a 10 m scene). Scaling by the largest coordinate too keeps the margin above the
-// ulp of a small scene placed far from the origin.
-constexpr float kOffsetScale = 1e-4f;
-// Point and spot rays stop this fraction short of the light, so that a surface through the light's
-// own position (a light placed on a wall) does not count as lying between p and the light.
-constexpr float kFarShrink = 1e-4f;
 
 }  // namespace
 
@@ -186,10 +176,7 @@ bool RayShadows::update(const SceneData& scene, int threads) {
 
   glm::vec3 lo, hi;
   scene.world_bounds(lo, hi);
-  float largest = std::max({std::abs(lo.x), std::abs(lo.y), std::abs(lo.z), std::abs(hi.x),
-                            std::abs(hi.y), std::abs(hi.z)});
-  d.offset = kOffsetScale * std::max(glm::length(hi - lo), largest);
-  if (!(d.offset > 0.0f)) d.offset = kOffsetScale;
+  d.offset = shadow_ray_offset(lo, hi);
   d.built_from = &scene;
   d.threads = threads;
   d.keys = std::move(keys);
@@ -198,20 +185,9 @@ bool RayShadows::update(const SceneData& scene, int threads) {
 
 float RayShadows::visibility(size_t light_index, glm::vec3 p, glm::vec3 n) const {
   const Impl& d = *impl_;
-  const Light& light = d.scene->lights[light_index];
-  glm::vec3 origin = p + d.offset * n;
-  glm::vec3 direction;
-  float tfar;
-  if (light.type == LightType::kDirectional) {
-    direction = -light.direction;
-    tfar = std::numeric_limits<float>::infinity();
-  } else {
-    glm::vec3 to_light = light.position - origin;
-    float distance = std::sqrt(glm::dot(to_light, to_light));
-    if (!(distance > 0.0f)) return 1.0f;
-    direction = to_light / distance;
-    tfar = distance * (1.0f - kFarShrink);
-  }
+  ShadowRay shadow;
+  if (!shadow_ray(d.scene->lights[light_index], p, n, d.offset, shadow)) return 1.0f;
+  const glm::vec3 origin = shadow.origin, direction = shadow.direction;
   // Embree asserts that a ray's origin and direction lie within ±1.844e18 (FLT_LARGE in its
   // rtcore_ray.h), NaN excluded; a point out there (a huge or broken coordinate in a model)
   // cannot be traced, and is taken as lit.
@@ -229,7 +205,7 @@ float RayShadows::visibility(size_t light_index, glm::vec3 p, glm::vec3 n) const
   ray.dir_y = direction.y;
   ray.dir_z = direction.z;
   ray.tnear = 0.0f;
-  ray.tfar = tfar;
+  ray.tfar = shadow.t_max;
   ray.mask = ~0u;
   ray.flags = 0;
   rtcOccluded1(d.rtc_scene, &context, &ray);
