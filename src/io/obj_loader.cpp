@@ -743,7 +743,9 @@ class ObjParser {
   // 1-based, or negative = relative to the elements defined so far (OBJ spec); -1 when invalid.
   static int resolve(long long raw, uint64_t defined_so_far, uint64_t total) {
     if (raw > 0) return uint64_t(raw) <= total ? int(raw - 1) : -1;
-    if (raw < 0 && uint64_t(-raw) <= defined_so_far) return int(int64_t(defined_so_far) + raw);
+    // 0 - uint64_t(raw) is |raw| for every negative raw, LLONG_MIN included (whose negation as
+    // a long long would overflow: fuzz/regressions/obj/).
+    if (raw < 0 && 0 - uint64_t(raw) <= defined_so_far) return int(int64_t(defined_so_far) + raw);
     return -1;
   }
 
