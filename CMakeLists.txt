@@ -10,7 +10,8 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 # SPEC §4: the transforms and setup that feed snapping must round identically everywhere.
-add_compile_options(-Wall -Wextra -ffp-contract=off)
+add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>
+                    $<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
 
 # libFuzzer targets (fuzz/, issue 7): clang only, in a build folder of their own (fuzz/run.sh).
 # Everything is then built with ASan + UBSan and libFuzzer's coverage instrumentation.
@@ -73,11 +74,51 @@ if(NOT WIN32)  # the Windows build defines hwy::hwy header-only (cmake/windows-d
 endif()
 facet_layer(facet_pipeline pipeline facet_shading hwy::hwy)
 
+# The CUDA backend (src/cuda/, issue 8): built wherever nvcc is found, unless -DFACET_CUDA=OFF.
+# sm_90 code plus its PTX, so that newer GPUs JIT it. --fmad=false keeps every multiply and add
+# separately rounded, as -ffp-contract=off does for the CPU, so the shared FACET_HD maths (snapping
+# above all) gives the CPU's bits. The binary runs without a GPU or driver (cudart is static).
+include(CheckLanguage)
+if(NOT WIN32 AND NOT FACET_FUZZ)
+  check_language(CUDA)
+endif()
+if(CMAKE_CUDA_COMPILER)
+  set(facet_cuda_default ON)
+else()
+  set(facet_cuda_default OFF)
+endif()
+option(FACET_CUDA "build the CUDA backend (needs nvcc)" ${facet_cuda_default})
+if(FACET_CUDA)
+  set(CMAKE_CUDA_HOST_COMPILER ${CMAKE_CXX_COMPILER})
+  set(CMAKE_CUDA_ARCHITECTURES 90)
+  enable_language(CUDA)
+  # CMake 3.25 knows no C++20 dialect flag for nvcc; CUDA 12+ takes -std=c++20.
+  set(CMAKE_CUDA20_STANDARD_COMPILE_OPTION -std=c++20)
+  set(CMAKE_CUDA20_EXTENSION_COMPILE_OPTION -std=c++20)
+  set(CMAKE_CUDA_STANDARD 20)
+  set(CMAKE_CUDA_STANDARD_REQUIRED ON)
+  # Debian's glm and fmt targets name /usr/include; as -isystem it would hide libstdc++'s
+  # #include_next <math.h> from nvcc. It is searched anyway.
+  list(APPEND CMAKE_CUDA_IMPLICIT_INCLUDE_DIRECTORIES /usr/include)
+  find_package(CUDAToolkit REQUIRED)
+  file(GLOB cuda_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cuda/*.cu)
+  add_library(facet_cuda STATIC ${cuda_sources})
+  target_include_directories(facet_cuda PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/include)
+  # 20012: glm 0.9.9's own headers warn about __host__ __device__ defaulted members.
+  target_compile_options(facet_cuda PRIVATE --expt-relaxed-constexpr --extended-lambda --fmad=false
+                                            -diag-suppress=20012 -Xcompiler=-Wall,-Wextra)
+  target_link_libraries(facet_cuda PUBLIC facet_pipeline CUDA::cudart_static)
+endif()
+
 # The public API (include/facet/) over the layers.
 file(GLOB api_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/api/*.cpp)
 add_library(facet STATIC ${api_sources})
 target_include_directories(facet PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(facet PRIVATE facet_pipeline Threads::Threads)
+if(FACET_CUDA)
+  target_link_libraries(facet PRIVATE facet_cuda)
+endif()
+target_compile_definitions(facet PRIVATE FACET_HAVE_CUDA=$<BOOL:${FACET_CUDA}>)
 target_compile_definitions(facet PRIVATE FACET_VERSION="${PROJECT_VERSION}"
                                          FACET_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 

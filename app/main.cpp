@@ -146,8 +146,9 @@ facet::Scene load_scene(const RenderFlags& f) {
                                            {{"back", facet::CullMode::kBack},
                                             {"front", facet::CullMode::kFront},
                                             {"none", facet::CullMode::kNone}});
-  if (f.backend && parse_choice<int>(*f.backend, "--backend", {{"cpu", 0}, {"cuda", 1}}) == 1)
-    throw facet::InputError("--backend cuda: the CUDA backend is not compiled into this build");
+  if (f.backend)
+    o.backend = parse_choice<facet::Backend>(
+        *f.backend, "--backend", {{"cpu", facet::Backend::kCpu}, {"cuda", facet::Backend::kCuda}});
   if (f.camera_pos) c.position = parse_vec3(*f.camera_pos, "--camera-pos");
   if (f.look_at) c.look_at = parse_vec3(*f.look_at, "--look-at");
   if (f.up) c.up = parse_vec3(*f.up, "--up");
@@ -351,9 +352,9 @@ int main(int argc, char** argv) {
     if (show_version) {
       fmt::print(
           "facet {} ({} build)\nSIMD: {} in use; compiled in: {}\n"
-          "CUDA backend: not compiled in\n",
+          "CUDA backend: {}\n",
           facet::version(), facet::build_type(), facet::simd_target(),
-          facet::simd_targets_compiled());
+          facet::simd_targets_compiled(), facet::cuda_status());
       return 0;
     }
     if (render->parsed()) return run_render(render_flags, output, depth, linear, stats);

@@ -46,6 +46,7 @@ struct Camera {
 enum class TextureFilter { kNearest, kBilinear, kTrilinear, kAnisotropic };
 enum class CullMode { kBack, kFront, kNone };
 enum class ShadowMode { kOff, kMap, kRay };
+enum class Backend { kCpu, kCuda };  // kCuda: the CUDA backend (src/cuda/), where compiled in
 
 // The "image" and "render" blocks of a scene file (SPEC §3), with their defaults.
 struct RenderOptions {
@@ -63,6 +64,7 @@ struct RenderOptions {
   bool cache_shadows = false;
   CullMode cull = CullMode::kBack;
   int threads = 0;  // 0 = all cores
+  Backend backend = Backend::kCpu;
   float exposure = 1;
   bool keep_linear = false;  // also fill Framebuffer::linear (costs 12 bytes per pixel per frame)
   // Benchmarks only: rasterize the way the seed renderer did, testing every pixel against every
@@ -185,5 +187,8 @@ const char* build_type();
 // compiled in, space-separated.
 const char* simd_target();
 const char* simd_targets_compiled();
+// Whether the CUDA backend is compiled in and, if so, the GPU it would use or why none is usable:
+// "not compiled in", "NVIDIA H100 80GB HBM3 (sm_90)", "compiled in; no usable GPU: …".
+std::string cuda_status();
 
 }  // namespace facet

@@ -5,6 +5,9 @@
 #include "pipeline/depth_span.h"
 #include "pipeline/frame.h"
 #include "scene/scene_loader.h"
+#if FACET_HAVE_CUDA
+#include "cuda/cuda_renderer.h"
+#endif
 
 namespace facet {
 
@@ -57,13 +60,34 @@ SceneInfo Scene::info() const {
 class RendererState {
  public:
   FrameRenderer frame;
+#if FACET_HAVE_CUDA
+  std::unique_ptr<CudaRenderer> cuda;  // made on the first frame that asks for it
+#endif
 };
 
 Renderer::Renderer() : state_(std::make_unique<RendererState>()) {}
 Renderer::~Renderer() = default;
 
 FrameStats Renderer::render(const Scene& scene, Framebuffer& out) {
+  if (scene.options().backend == Backend::kCuda) {
+#if FACET_HAVE_CUDA
+    if (!state_->cuda) state_->cuda = std::make_unique<CudaRenderer>();
+    return state_->cuda->render(scene.data(), scene.camera(), scene.options(), out);
+#else
+    throw InputError("--backend cuda: the CUDA backend is not compiled into this build");
+#endif
+  }
   return state_->frame.render(scene.data(), scene.camera(), scene.options(), out);
+}
+
+std::string cuda_status() {
+#if FACET_HAVE_CUDA
+  bool usable;
+  const std::string device = cuda_device_status(usable);
+  return usable ? "compiled in; GPU " + device : "compiled in; " + device;
+#else
+  return "not compiled in";
+#endif
 }
 
 const char* version() {

@@ -94,14 +94,7 @@ void validate_camera(const Camera& c) {
     throw InputError("the camera needs 0 < near < far, both finite");
 }
 
-FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
-                                 const RenderOptions& options, Framebuffer& out) {
-  validate_options(options, scene.limits, &scene);
-  validate_camera(camera);
-  FrameStats stats;
-  stats.threads = worker_count(options.threads);
-  const Clock::time_point frame_start = Clock::now();
-
+FrameView camera_view(const Camera& camera, const RenderOptions& options) {
   FrameView view;
   view.width = options.width * options.ssaa;
   view.height = options.height * options.ssaa;
@@ -113,6 +106,18 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
                                           float(options.width) / float(options.height),
                                           camera.near_plane, camera.far_plane);
   view.view_projection = projection * view_matrix;
+  return view;
+}
+
+FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
+                                 const RenderOptions& options, Framebuffer& out) {
+  validate_options(options, scene.limits, &scene);
+  validate_camera(camera);
+  FrameStats stats;
+  stats.threads = worker_count(options.threads);
+  const Clock::time_point frame_start = Clock::now();
+
+  const FrameView view = camera_view(camera, options);
 
   Clock::time_point t = Clock::now();
   const bool shadows = options.shadows != ShadowMode::kOff && !scene.lights.empty();

@@ -28,6 +28,9 @@ class FrameRenderer {
   RayShadows ray_shadows_;
 };
 
+// The view of the image pass: the sample grid (image × ssaa), msaa, cull mode and matrices.
+FrameView camera_view(const Camera& camera, const RenderOptions& options);
+
 // Checks the options against SPEC's ranges and this build's abilities (throws InputError), and
 // the frame's estimated memory against limits.max_frame_bytes (LimitError), shadow maps
 // included when the scene is given.

@@ -7,6 +7,20 @@
 
 namespace facet {
 
+FrameView shadow_face_view(const ShadowMap& map, const ShadowFace& face) {
+  FrameView view;
+  view.width = view.height = map.size;
+  view.samples = 1;
+  view.view_projection = face.view_projection;
+  view.eye = map.light_position;
+  view.cull = CullMode::kNone;
+  view.depth_only = true;
+  view.depth_bias_slope = kShadowBiasSlope;
+  view.depth_bias_constant = map.type == LightType::kDirectional ? kShadowBiasConstantOrthographic
+                                                                 : kShadowBiasConstantPerspective;
+  return view;
+}
+
 void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int threads,
                      ShadowWork& work, ShadowMapSet& set) {
   const int size = options.shadow_map_size;
@@ -25,17 +39,7 @@ void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int t
     }
     map = std::move(planned);
     for (ShadowFace& face : map.faces) {
-      FrameView view;
-      view.width = view.height = size;
-      view.samples = 1;
-      view.view_projection = face.view_projection;
-      view.eye = map.light_position;
-      view.cull = CullMode::kNone;
-      view.depth_only = true;
-      view.depth_bias_slope = kShadowBiasSlope;
-      view.depth_bias_constant = map.type == LightType::kDirectional
-                                     ? kShadowBiasConstantOrthographic
-                                     : kShadowBiasConstantPerspective;
+      const FrameView view = shadow_face_view(map, face);
       run_vertex(scene, view, threads, work.vertices, work.sources);
       run_setup(work.vertices, work.sources, view, threads, work.setup_chunks, work.triangles,
                 work.attributes);

@@ -99,6 +99,9 @@ struct ShadowWork {
   std::vector<int> drawn_tiles;
   std::vector<TextureView> texture_views;
 };
+// The view a shadow face is drawn with: depth only, one sample per texel, no face culling, and
+// the slope-scaled bias of shading/shadow_map.h.
+FrameView shadow_face_view(const ShadowMap& map, const ShadowFace& face);
 void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int threads,
                      ShadowWork& work, ShadowMapSet& maps);
 
