@@ -21,8 +21,8 @@
 #include <string>
 #include <vector>
 
-#include "facet/facet.h"
 #include "cli/cli_process.h"
+#include "facet/facet.h"
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;
@@ -602,6 +602,22 @@ TEST_F(CliTest, VersionMentionsTheVersion) {
   EXPECT_NE(r.out.find(facet::version()), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(facet::build_type()), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("CUDA"), std::string::npos) << r.out;
+}
+
+// Issue 8: without a usable GPU (this machine, CI), --backend cuda is a clear error, not a crash
+// or a CPU render in disguise; where a GPU is usable the cuda.* golden tests judge the backend.
+TEST_F(CliTest, BackendCudaWithoutGpuIsAnInputError) {
+  const RunResult version = run({"--version"});
+  if (version.out.find("CUDA backend: compiled in; GPU") != std::string::npos)
+    GTEST_SKIP() << "a GPU is usable here: " << version.out;
+  for (const char* command : {"render", "bench"}) {
+    std::vector<std::string> args = {command, "demo", "--size", "16x16", "--backend", "cuda"};
+    if (std::string(command) == "render") args.insert(args.begin() + 2, {"-o", "out.png"});
+    const RunResult r = expect_input_error(args, "error: --backend cuda: ");
+    EXPECT_TRUE(r.err.find("not compiled") != std::string::npos ||
+                r.err.find("no usable GPU") != std::string::npos)
+        << r.err;
+  }
 }
 
 TEST_F(CliTest, HelpExitsZero) {

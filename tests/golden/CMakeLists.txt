@@ -17,4 +17,13 @@ foreach(i RANGE ${golden_last})
                    --facet $<TARGET_FILE:facet_cli> --reference $<TARGET_FILE:facet_reference>
                    --shared ${FACET_SHARED} --out ${CMAKE_BINARY_DIR}/golden --name ${name})
   set_tests_properties(golden.${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS golden)
+  # Issue 8: the same scene through the CUDA backend against the CPU backend; skipped (77) where
+  # no GPU is usable, which is everywhere but tools/gpu-check.sh's machine.
+  if(FACET_CUDA)
+    add_test(NAME cuda.${name}
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_golden.py --cuda
+                     --facet $<TARGET_FILE:facet_cli> --reference $<TARGET_FILE:facet_reference>
+                     --shared ${FACET_SHARED} --out ${CMAKE_BINARY_DIR}/golden --name ${name})
+    set_tests_properties(cuda.${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS cuda)
+  endif()
 endforeach()

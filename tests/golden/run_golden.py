@@ -145,8 +145,45 @@ def check_coverage(entry, scene_path, width, height, samples, expected, actual):
 
 # ---- one test ---------------------------------------------------------------------------------
 
+# --cuda (issue 8): the CUDA backend against facet's own CPU backend, on a machine with a GPU.
+# Both rasterize with the same snapped fixed-point coverage, so only float rounding in shading
+# may differ.
+CUDA_MIN_PSNR = 50.0
+
+
+def cuda_usable(facet):
+    version = subprocess.run([facet, "--version"], capture_output=True, text=True).stdout
+    return "CUDA backend: compiled in; GPU" in version
+
+
+def run_cuda_test(entry, args, scene, flags, out):
+    name = "cuda." + entry["name"]
+    cpu_png, cuda_png = os.path.join(out, "cpu.png"), os.path.join(out, "cuda.png")
+    diff_png = os.path.join(out, "cuda_diff.png")
+    for backend, png in (("cpu", cpu_png), ("cuda", cuda_png)):
+        if run([args.facet, "render", scene, "-o", png, "--backend", backend] + flags,
+               os.path.join(out, backend + ".log")):
+            print(f"{name}: FAIL: facet --backend {backend} failed")
+            return 1
+    expected, actual = compare.read_png(cpu_png), compare.read_png(cuda_png)
+    result, diff_rows = compare.compare(expected, actual, 5)
+    compare.write_png(diff_png, expected[0], expected[1], diff_rows)
+    psnr = math.inf if result["psnr_db"] == "inf" else result["psnr_db"]
+    result.update({"name": name, "pass": psnr >= CUDA_MIN_PSNR})
+    print(json.dumps(result))
+    if psnr < CUDA_MIN_PSNR:
+        print(f"{name}: FAIL (PSNR >= {CUDA_MIN_PSNR} dB against the CPU backend)\n"
+              f"  cpu: {cpu_png}\n  cuda: {cuda_png}\n  diff: {diff_png}")
+        return 1
+    print(f"{name}: pass (PSNR >= {CUDA_MIN_PSNR} dB against the CPU backend)")
+    return 0
+
+
 def run_test(entry, args):
     name = entry["name"]
+    if args.cuda and not cuda_usable(args.facet):
+        print(f"cuda.{name}: skipped: no usable GPU here (facet --version)")
+        return SKIP
     if entry.get("assets") and not os.path.isdir(os.path.join(args.shared, "assets")):
         if os.environ.get("FACET_REQUIRE_ASSETS") == "1":
             print(f"{name}: FAIL: {args.shared}/assets is missing (FACET_REQUIRE_ASSETS=1)")
@@ -161,6 +198,8 @@ def run_test(entry, args):
     full = args.full_size or os.environ.get("FACET_GOLDEN_FULL") == "1"
     if not full and "ci_size" in entry:
         flags += ["--size", entry["ci_size"]]
+    if args.cuda:
+        return run_cuda_test(entry, args, scene, flags, out)
     reference_png = os.path.join(out, "reference.png")
     facet_png = os.path.join(out, "facet.png")
     diff_png = os.path.join(out, "diff.png")
@@ -221,6 +260,8 @@ def main():
     parser.add_argument("--shared", default=os.path.normpath(os.path.join(HERE, "../../../shared")))
     parser.add_argument("--list", default=os.path.join(HERE, "golden_scenes.json"))
     parser.add_argument("--full-size", action="store_true", help="each scene's own image size")
+    parser.add_argument("--cuda", action="store_true",
+                        help="compare --backend cuda with --backend cpu instead (needs a GPU)")
     which = parser.add_mutually_exclusive_group(required=True)
     which.add_argument("--name", help="the test to run")
     which.add_argument("--all", action="store_true", help="every test, one after another")

@@ -73,20 +73,38 @@ class EglContext {
     const char* perf = std::getenv("GALLIVM_PERF");
     std::string perf_flags = perf && *perf ? std::string(perf) + ",no_quad_lod" : "no_quad_lod";
     setenv("GALLIVM_PERF", perf_flags.c_str(), 1);
-    // Mesa's software rasterizer even where a GPU driver is installed (glvnd would pick that).
-    setenv("LIBGL_ALWAYS_SOFTWARE", "1", 0);
-    setenv("GALLIUM_DRIVER", "llvmpipe", 0);
-    const char* mesa_vendor = "/usr/share/glvnd/egl_vendor.d/50_mesa.json";
-    if (std::filesystem::exists(mesa_vendor))
-      setenv("__EGL_VENDOR_LIBRARY_FILENAMES", mesa_vendor, 0);
+    // Mesa's software rasterizer even where a GPU driver is installed (glvnd would pick that),
+    // unless FACET_REFERENCE_GPU=1 asks for the GPU's own driver: tools/gpu-check.sh times it as
+    // a reference row, and then it is no oracle (the GL_RENDERER check below is skipped).
+    const char* gpu_flag = std::getenv("FACET_REFERENCE_GPU");
+    const bool gpu_driver = gpu_flag && std::string(gpu_flag) == "1";
+    if (!gpu_driver) {
+      setenv("LIBGL_ALWAYS_SOFTWARE", "1", 0);
+      setenv("GALLIUM_DRIVER", "llvmpipe", 0);
+      const char* mesa_vendor = "/usr/share/glvnd/egl_vendor.d/50_mesa.json";
+      if (std::filesystem::exists(mesa_vendor))
+        setenv("__EGL_VENDOR_LIBRARY_FILENAMES", mesa_vendor, 0);
+    }
 
     const char* client_extensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-    if (!has_word(client_extensions, "EGL_MESA_platform_surfaceless"))
-      throw GlError("EGL has no EGL_MESA_platform_surfaceless (is Mesa's libegl-mesa0 installed?)");
     auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
         eglGetProcAddress("eglGetPlatformDisplayEXT"));
     if (!get_platform_display) throw GlError("eglGetPlatformDisplayEXT is missing");
-    display_ = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+    if (gpu_driver) {
+      // The GPU's own driver has no surfaceless platform: take its first EGL device.
+      auto query_devices =
+          reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+      EGLDeviceEXT device = nullptr;
+      EGLint devices = 0;
+      if (!query_devices || !query_devices(1, &device, &devices) || devices < 1)
+        throw GlError("FACET_REFERENCE_GPU=1: EGL lists no device (no GPU driver's EGL?)");
+      display_ = get_platform_display(EGL_PLATFORM_DEVICE_EXT, device, nullptr);
+    } else {
+      if (!has_word(client_extensions, "EGL_MESA_platform_surfaceless"))
+        throw GlError(
+            "EGL has no EGL_MESA_platform_surfaceless (is Mesa's libegl-mesa0 installed?)");
+      display_ = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+    }
     EGLint major = 0, minor = 0;
     if (display_ == EGL_NO_DISPLAY || !eglInitialize(display_, &major, &minor))
       throw GlError(fmt::format("eglInitialize failed (0x{:04x})", eglGetError()));
@@ -118,7 +136,7 @@ class EglContext {
     fmt::print(stderr, "GL_RENDERER: {}\nGL_VERSION: {}\n", renderer_, version_);
     // The oracle is only an oracle on llvmpipe; a GPU driver would differ in ways SPEC does not
     // fix.
-    if (renderer_.find("llvmpipe") == std::string::npos)
+    if (!gpu_driver && renderer_.find("llvmpipe") == std::string::npos)
       throw GlError("GL_RENDERER is not llvmpipe: " + renderer_);
   }
 
