@@ -12,6 +12,7 @@ set -uo pipefail
 pack=$(cd "$(dirname "$0")/.." && pwd)
 out=${OUT:-$pack/out}
 mkdir -p "$out"
+[ -d "$pack/lib" ] || tar -C "$pack" -xJf "$pack/payload.tar.xz"
 export LD_LIBRARY_PATH="$pack/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 facet=$pack/bin/facet
 status=0
@@ -27,8 +28,8 @@ nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader >"
 golden_table=$out/golden.txt
 : >"$golden_table"
 for name in $(python3 -c "import json,sys; print(' '.join(t['name'] for t in json.load(open(sys.argv[1]))['tests']))" \
-                "$pack/tests/golden/golden_scenes.json"); do
-  if timeout 120 python3 "$pack/tests/golden/run_golden.py" --cuda --facet "$facet" \
+                "$pack/src/tests/golden/golden_scenes.json"); do
+  if timeout 120 python3 "$pack/src/tests/golden/run_golden.py" --cuda --facet "$facet" \
        --reference "$pack/bin/facet_reference" --shared "$pack/shared" --out "$out/golden" \
        --name "$name" >"$out/golden.$name.log" 2>&1; then
     verdict=pass

@@ -69,7 +69,8 @@ void validate_options(const RenderOptions& o, const Limits& limits, const SceneD
   if (o.seed_method && (o.msaa != 1 || o.ssaa != 1))
     fail("the seed method has one sample per pixel");
   if (o.threads < 0 || o.threads > 1024) fail("threads must be in 0..1024 (0 = all cores)");
-  if (o.shadows == ShadowMode::kRay && !kRayShadowsAvailable)
+  // (The CUDA backend traces its own BVH, shading/bvh.h.)
+  if (o.shadows == ShadowMode::kRay && !kRayShadowsAvailable && o.backend == Backend::kCpu)
     fail("ray shadows need Embree, which this build lacks");
   if (o.shadow_map_size < 16 || o.shadow_map_size > 16384)
     fail("shadow map size must be in 16..16384");
