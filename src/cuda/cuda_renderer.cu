@@ -689,7 +689,8 @@ void CudaRenderer::Impl::draw_shadow_maps(const SceneData& s, const RenderOption
 }
 
 void CudaRenderer::Impl::update_bvh(const SceneData& s, const RenderOptions& options) {
-  ShadowMapKey key = shadow_map_key(s, options);
+  ShadowMapKey key;
+  shadow_map_key(s, options, key);
   key.lights.clear();  // rays do not depend on the lights, only on the geometry
   if (bvh_valid && key == bvh_key) return;
   std::vector<glm::vec3> world;
@@ -734,7 +735,8 @@ FrameStats CudaRenderer::render(const SceneData& s, const Camera& camera,
   Clock::time_point t = Clock::now();
   const bool shadows = options.shadows != ShadowMode::kOff && !s.lights.empty();
   if (shadows && options.shadows == ShadowMode::kMap) {
-    ShadowMapKey key = shadow_map_key(s, options);
+    ShadowMapKey key;
+    shadow_map_key(s, options, key);
     if (!options.cache_shadows || !d.shadows_valid || !(key == d.shadow_key)) {
       d.draw_shadow_maps(s, options, stats);
       d.shadow_key = std::move(key);

@@ -124,10 +124,10 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
   const bool shadows = options.shadows != ShadowMode::kOff && !scene.lights.empty();
   const ShadowSource* shadow_source = nullptr;
   if (shadows && options.shadows == ShadowMode::kMap) {
-    ShadowMapKey key = shadow_map_key(scene, options);
-    if (!options.cache_shadows || !(key == shadow_key_)) {
+    shadow_map_key(scene, options, next_shadow_key_);
+    if (!options.cache_shadows || !(next_shadow_key_ == shadow_key_)) {
       run_shadow_maps(scene, options, stats.threads, shadow_work_, shadow_maps_);
-      shadow_key_ = std::move(key);
+      std::swap(shadow_key_, next_shadow_key_);
       for (const ShadowMap& map : shadow_maps_.maps)
         stats.shadow_faces_drawn += int(map.faces.size());
     }

@@ -24,7 +24,8 @@ class FrameRenderer {
   std::vector<TextureView> texture_views_;
   ShadowWork shadow_work_;
   ShadowMapSet shadow_maps_;
-  ShadowMapKey shadow_key_;  // what shadow_maps_ were drawn for
+  ShadowMapKey shadow_key_;       // what shadow_maps_ were drawn for
+  ShadowMapKey next_shadow_key_;  // this frame's, compared with it
   RayShadows ray_shadows_;
 };
 

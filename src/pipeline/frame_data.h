@@ -30,6 +30,16 @@ constexpr int kTileSize = 64;
 
 constexpr uint32_t kNoTriangle = 0xFFFFFFFFu;
 
+struct Object;
+
+// One unit of the vertex stage's work: a range of an object's vertices or of its triangles.
+struct VertexBlock {
+  const Object* object;
+  size_t vertex_base, triangle_base;  // the object's first vertex and triangle in the frame
+  size_t begin, end;                  // vertex range (vertices) or triangle range
+  bool vertices;
+};
+
 // Per-vertex outputs of the vertex stage, for every object's vertices in scene order.
 struct VertexBuffer {
   std::vector<glm::vec4> clip;     // P · V · M · position
@@ -37,6 +47,7 @@ struct VertexBuffer {
   std::vector<glm::vec3> normal;   // inverse-transpose(M) · normal, normalised
   std::vector<glm::vec4> tangent;  // M · tangent, normalised; w: handedness (flipped if mirrored)
   std::vector<glm::vec2> uv;
+  std::vector<VertexBlock> blocks;  // the vertex stage's scratch, kept between frames
 };
 
 // A submitted triangle: indices into VertexBuffer, its material, and whether its object's

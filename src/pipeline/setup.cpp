@@ -61,7 +61,8 @@ SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTria
   // Joined in chunk order, the pieces keep submission order: ids are the same for any thread
   // count.
   SetupCounts total;
-  std::vector<size_t> offset(count + 1, 0);
+  std::vector<size_t>& offset = chunks.offsets;
+  offset.assign(count + 1, 0);
   for (int c = 0; c < count; ++c) {
     total.after_cull += chunks.counts[c].after_cull;
     offset[c + 1] = offset[c] + chunks.pieces[c].size();

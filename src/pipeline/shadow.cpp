@@ -31,13 +31,7 @@ void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int t
   set.maps.resize(scene.lights.size());
   for (size_t l = 0; l < scene.lights.size(); ++l) {
     ShadowMap& map = set.maps[l];
-    ShadowMap planned = plan_shadow_map(scene.lights[l], size, lo, hi);
-    // Keep last frame's depth storage: steady-state frames allocate nothing here.
-    for (size_t f = 0; f < planned.faces.size() && f < map.faces.size(); ++f) {
-      planned.faces[f].depth.swap(map.faces[f].depth);
-      planned.faces[f].tile_drawn.swap(map.faces[f].tile_drawn);
-    }
-    map = std::move(planned);
+    plan_shadow_map(scene.lights[l], size, lo, hi, map);
     for (ShadowFace& face : map.faces) {
       const FrameView view = shadow_face_view(map, face);
       run_vertex(scene, view, threads, work.vertices, work.sources);
@@ -71,8 +65,10 @@ void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int t
   set.refresh_views();
 }
 
-ShadowMapKey shadow_map_key(const SceneData& scene, const RenderOptions& options) {
-  ShadowMapKey key;
+void shadow_map_key(const SceneData& scene, const RenderOptions& options, ShadowMapKey& key) {
+  key.lights.clear();
+  key.objects.clear();
+  key.geometry.clear();
   key.scene = &scene;
   key.size = options.shadow_map_size;
   key.filter = options.filter;
@@ -86,7 +82,6 @@ ShadowMapKey shadow_map_key(const SceneData& scene, const RenderOptions& options
     key.objects.insert(key.objects.end(), m, m + 16);
     key.geometry.push_back(object.geometry.get());
   }
-  return key;
 }
 
 }  // namespace facet

@@ -47,6 +47,7 @@ struct SetupChunks {
   std::vector<std::vector<TriangleSetup>> pieces;
   std::vector<std::vector<TriangleAttributes>> attribute_pieces;
   std::vector<SetupCounts> counts;
+  std::vector<size_t> offsets;
 };
 SetupParams setup_params(const FrameView& view);
 SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTriangle>& triangles,
@@ -116,7 +117,8 @@ struct ShadowMapKey {
   std::vector<const void*> geometry;
   bool operator==(const ShadowMapKey&) const = default;
 };
-ShadowMapKey shadow_map_key(const SceneData& scene, const RenderOptions& options);
+// Into `key`, reusing its storage.
+void shadow_map_key(const SceneData& scene, const RenderOptions& options, ShadowMapKey& key);
 
 // resolve.cpp: averages ssaa×ssaa blocks, applies exposure and sRGB, and writes the nearest
 // covered depth per output pixel, for output rows [row_begin, row_end) of a framebuffer that

@@ -48,13 +48,8 @@ void run_vertex(const SceneData& scene, const FrameView& view, int threads, Vert
   // Each object's vertices and triangles start where the previous object's end; the work is cut
   // into blocks of at most kBlock vertices or triangles so that large meshes spread over threads.
   constexpr size_t kBlock = 16384;
-  struct Block {
-    const Object* object;
-    size_t vertex_base, triangle_base;  // the object's first vertex and triangle in the frame
-    size_t begin, end;                  // vertex range (kVertices) or triangle range
-    bool vertices;
-  };
-  std::vector<Block> blocks;
+  std::vector<VertexBlock>& blocks = vertices.blocks;
+  blocks.clear();
   size_t vertex_count = 0, triangle_count = 0;
   for (const Object& object : scene.objects) {
     if (outside_view(object, view.view_projection)) continue;
@@ -76,7 +71,7 @@ void run_vertex(const SceneData& scene, const FrameView& view, int threads, Vert
   triangles.resize(triangle_count);
 
   parallel_for(int(blocks.size()), threads, [&](int index) {
-    const Block& block = blocks[index];
+    const VertexBlock& block = blocks[index];
     const Object& object = *block.object;
     const MeshGeometry& mesh = *object.geometry;
     const ObjectTransform transform = object_transform(object.model);

@@ -45,7 +45,7 @@ struct RayShadows::Impl {
   };
   const SceneData* built_from = nullptr;
   int threads = 0;
-  std::vector<ObjectKey> keys;
+  std::vector<ObjectKey> keys, next_keys;
 
   const SceneData* scene = nullptr;        // bound by update(); the filter reads it
   std::vector<TextureView> texture_views;  // of scene->textures
@@ -114,8 +114,8 @@ bool RayShadows::update(const SceneData& scene, int threads) {
   Impl& d = *impl_;
   d.scene = &scene;
   make_texture_views(scene.textures, d.texture_views);
-  std::vector<Impl::ObjectKey> keys;
-  keys.reserve(scene.objects.size());
+  std::vector<Impl::ObjectKey>& keys = d.next_keys;  // scratch: no allocation per frame
+  keys.clear();
   for (const Object& object : scene.objects) {
     bool alpha_tested = false;
     for (int slot : object.materials) alpha_tested |= scene.materials[slot].alpha_tested();
@@ -179,7 +179,7 @@ bool RayShadows::update(const SceneData& scene, int threads) {
   d.offset = shadow_ray_offset(lo, hi);
   d.built_from = &scene;
   d.threads = threads;
-  d.keys = std::move(keys);
+  std::swap(d.keys, keys);
   return true;
 }
 

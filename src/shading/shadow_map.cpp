@@ -13,19 +13,24 @@ glm::vec3 up_for(glm::vec3 d) {
   return std::abs(d.y) < 0.99f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
 }
 
-ShadowFace face_looking(glm::vec3 eye, glm::vec3 forward, glm::vec3 up, const glm::mat4& proj) {
-  ShadowFace face;
+// Sets the face's matrix and axes; its depth storage is kept.
+void aim_face(ShadowFace& face, glm::vec3 eye, glm::vec3 forward, glm::vec3 up,
+              const glm::mat4& proj) {
   face.forward = forward;
   face.right = glm::normalize(glm::cross(forward, up));
   face.up = glm::cross(face.right, forward);
   face.view_projection = proj * glm::lookAt(eye, eye + forward, up);
-  return face;
 }
 
 }  // namespace
 
 ShadowMap plan_shadow_map(const Light& light, int size, glm::vec3 lo, glm::vec3 hi) {
   ShadowMap map;
+  plan_shadow_map(light, size, lo, hi, map);
+  return map;
+}
+
+void plan_shadow_map(const Light& light, int size, glm::vec3 lo, glm::vec3 hi, ShadowMap& map) {
   map.type = light.type;
   map.size = size;
   map.light_position = light.position;
@@ -36,8 +41,9 @@ ShadowMap plan_shadow_map(const Light& light, int size, glm::vec3 lo, glm::vec3 
     glm::vec3 d = light.direction;
     glm::mat4 proj = glm::ortho(-radius, radius, -radius, radius, radius, 3.0f * radius);
     map.texel_size = 2.0f * radius / float(size);
-    map.faces.push_back(face_looking(centre - d * (2.0f * radius), d, up_for(d), proj));
-    return map;
+    map.faces.resize(1);
+    aim_face(map.faces[0], centre - d * (2.0f * radius), d, up_for(d), proj);
+    return;
   }
   // Near and far enclose every point of the scene seen from the light.
   float far_plane = glm::length(centre - light.position) + radius;
@@ -47,18 +53,17 @@ ShadowMap plan_shadow_map(const Light& light, int size, glm::vec3 lo, glm::vec3 
                                 glm::radians(85.0f));
     glm::mat4 proj = glm::perspective(2.0f * half_angle, 1.0f, near_plane, far_plane);
     map.texel_size = 2.0f * std::tan(half_angle) / float(size);
-    map.faces.push_back(
-        face_looking(light.position, light.direction, up_for(light.direction), proj));
-    return map;
+    map.faces.resize(1);
+    aim_face(map.faces[0], light.position, light.direction, up_for(light.direction), proj);
+    return;
   }
   glm::mat4 proj = glm::perspective(glm::radians(90.0f), 1.0f, near_plane, far_plane);
   map.texel_size = 2.0f / float(size);  // tan 45° = 1
   const glm::vec3 forwards[6] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
                                  {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
   const glm::vec3 ups[6] = {{0, -1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}, {0, -1, 0}, {0, -1, 0}};
-  for (int f = 0; f < 6; ++f)
-    map.faces.push_back(face_looking(light.position, forwards[f], ups[f], proj));
-  return map;
+  map.faces.resize(6);
+  for (int f = 0; f < 6; ++f) aim_face(map.faces[f], light.position, forwards[f], ups[f], proj);
 }
 
 ShadowMapView shadow_map_view(const ShadowMap& map) {

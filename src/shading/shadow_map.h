@@ -68,6 +68,9 @@ ShadowMapView shadow_map_view(const ShadowMap& map);
 
 // The faces (matrices, no depth yet) of one light's map, fitted to the scene's world bounds.
 ShadowMap plan_shadow_map(const Light& light, int size, glm::vec3 bounds_min, glm::vec3 bounds_max);
+// The same into `map`, whose faces keep their depth storage (steady-state frames allocate nothing).
+void plan_shadow_map(const Light& light, int size, glm::vec3 bounds_min, glm::vec3 bounds_max,
+                     ShadowMap& map);
 
 // Slope-scaled bias the shadow passes rasterize with: constant + slope · max depth slope per
 // texel, in window depth. Two texels of slope keep a lit surface from shadowing itself at
