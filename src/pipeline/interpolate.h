@@ -21,24 +21,27 @@ struct PixelBarycentrics {
 FACET_HD inline PixelBarycentrics interpolate_pixel(const TriangleSetup& t,
                                                     const TriangleAttributes& attributes, int x,
                                                     int y) {
-  const double area2 = double(attributes.area2);
+  // One division per pixel for the area and one for the sum; the rest are products.
+  const double inv_area2 = 1.0 / double(attributes.area2);
   const float* inv_w = attributes.inv_w;
   const double px = double(x) * kSubpixelScale + kSubpixelScale / 2;
   const double py = double(y) * kSubpixelScale + kSubpixelScale / 2;
   // Screen-space barycentrics λ_k = E_k / (2·area): linear in x and y.
   double lambda[3], sum = 0;
   for (int k = 0; k < 3; ++k) {
-    lambda[k] = (double(t.a[k]) * px + double(t.b[k]) * py + double(edge_constant(t, k))) / area2;
+    lambda[k] =
+        (double(t.a[k]) * px + double(t.b[k]) * py + double(edge_constant(t, k))) * inv_area2;
     lambda[k] = std::max(lambda[k], 0.0);
     sum += lambda[k];
   }
+  const double inv_sum = 1.0 / sum;
   // Interpolate b/w and 1/w linearly in screen space; their ratio is perspective-correct.
   glm::dvec3 num(0.0), num_dx(0.0), num_dy(0.0);
   double den = 0, den_dx = 0, den_dy = 0;
   for (int k = 0; k < 3; ++k) {
-    double l = lambda[k] / sum;
-    double dl_dx = double(t.a[k]) * kSubpixelScale / area2;
-    double dl_dy = double(t.b[k]) * kSubpixelScale / area2;
+    double l = lambda[k] * inv_sum;
+    double dl_dx = double(t.a[k]) * kSubpixelScale * inv_area2;
+    double dl_dy = double(t.b[k]) * kSubpixelScale * inv_area2;
     glm::dvec3 bw = glm::dvec3(attributes.source_bary[k]) * double(inv_w[k]);
     num += l * bw;
     num_dx += dl_dx * bw;
@@ -47,11 +50,12 @@ FACET_HD inline PixelBarycentrics interpolate_pixel(const TriangleSetup& t,
     den_dx += dl_dx * inv_w[k];
     den_dy += dl_dy * inv_w[k];
   }
+  const double inv_den = 1.0 / den, inv_den2 = inv_den * inv_den;
   PixelBarycentrics out;
-  out.b = glm::vec3(num / den);
+  out.b = glm::vec3(num * inv_den);
   // Quotient rule: d(n/d) = (n'·d - n·d') / d².
-  out.db_dx = glm::vec3((num_dx * den - num * den_dx) / (den * den));
-  out.db_dy = glm::vec3((num_dy * den - num * den_dy) / (den * den));
+  out.db_dx = glm::vec3((num_dx * den - num * den_dx) * inv_den2);
+  out.db_dy = glm::vec3((num_dy * den - num * den_dy) * inv_den2);
   return out;
 }
 

@@ -110,6 +110,26 @@ FACET_HD inline float lit(const ShadowFaceView& face, int size, int i, int j, fl
   return face.depth[size_t(j) * size + i] >= depth ? 1.0f : 0.0f;
 }
 
+// The number of lit taps among the 3×3 around texel (ci, cj), all nine on the map. Most such
+// blocks lie inside one tile, whose drawn flag is then read once, and the taps are three rows
+// of three adjacent texels; the result is lit()'s.
+FACET_HD inline float lit_3x3_inside(const ShadowFaceView& face, int size, int ci, int cj,
+                                     float depth) {
+  const int tx = (ci - 1) / kShadowTile, ty = (cj - 1) / kShadowTile;
+  if (tx != (ci + 1) / kShadowTile || ty != (cj + 1) / kShadowTile) {
+    float sum = 0.0f;
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di) sum += lit(face, size, ci + di, cj + dj, depth);
+    return sum;
+  }
+  if (!face.tile_drawn[size_t(ty) * face.tiles_x + tx]) return 9.0f;
+  const float* row = face.depth + size_t(cj - 1) * size + (ci - 1);
+  int count = 0;
+  for (int dj = 0; dj < 3; ++dj, row += size)
+    count += int(row[0] >= depth) + int(row[1] >= depth) + int(row[2] >= depth);
+  return float(count);
+}
+
 FACET_HD inline int cube_face_of(glm::vec3 d) {
   glm::vec3 a = glm::abs(d);
   if (a.x >= a.y && a.x >= a.z) return d.x >= 0.0f ? 0 : 1;
@@ -128,6 +148,8 @@ FACET_HD inline float shadow_visibility(const ShadowMapView& map, glm::vec3 p) {
     float x, y, depth;
     if (!project(map.faces[0], size, p, x, y, depth)) return 1.0f;
     int i = int(std::floor(x)), j = int(std::floor(y));
+    if (i >= 1 && j >= 1 && i + 1 < size && j + 1 < size)
+      return lit_3x3_inside(map.faces[0], size, i, j, depth) / 9.0f;
     float sum = 0.0f;
     for (int dj = -1; dj <= 1; ++dj)
       for (int di = -1; di <= 1; ++di) sum += lit(map.faces[0], size, i + di, j + dj, depth);
@@ -140,6 +162,8 @@ FACET_HD inline float shadow_visibility(const ShadowMapView& map, glm::vec3 p) {
   float home_x, home_y, home_depth;
   if (!project(home, size, p, home_x, home_y, home_depth)) return 1.0f;
   const int ci = int(std::floor(home_x)), cj = int(std::floor(home_y));
+  if (ci >= 1 && cj >= 1 && ci + 1 < size && cj + 1 < size)
+    return lit_3x3_inside(home, size, ci, cj, home_depth) / 9.0f;
   const float texel = 2.0f / float(size);
   float sum = 0.0f;
   for (int dj = -1; dj <= 1; ++dj) {
