@@ -407,10 +407,8 @@ struct CudaRenderer::Impl {
 
   void upload_scene(const SceneData& s);
   void upload_frame_constants(const SceneData& s);
-  size_t run_pass(const FrameView& view, PassBuffers& pass, const ShadingData& alpha_base,
-                  FrameStats* stats);
-  template <typename T>
-  void scan(PassBuffers& pass, const T* in, T* out, size_t n);
+  size_t run_pass(const FrameView& view, PassBuffers& pass, FrameStats* stats);
+  size_t scan(PassBuffers& pass, const uint32_t* counts, uint32_t* offsets, size_t n);
   void draw_shadow_maps(const SceneData& s, const RenderOptions& options, FrameStats& stats);
   void update_bvh(const SceneData& s, const RenderOptions& options);
   ShadingData shading_data(PassBuffers& pass, const FrameView& view, const RenderOptions& o,
@@ -485,12 +483,17 @@ void CudaRenderer::Impl::upload_frame_constants(const SceneData& s) {
   scene.transforms.upload(transforms);
 }
 
-template <typename T>
-void CudaRenderer::Impl::scan(PassBuffers& pass, const T* in, T* out, size_t n) {
+// Exclusive prefix sum of counts[0..n) into offsets; returns the total (n > 0).
+size_t CudaRenderer::Impl::scan(PassBuffers& pass, const uint32_t* counts, uint32_t* offsets,
+                                size_t n) {
   size_t bytes = 0;
-  check(cub::DeviceScan::ExclusiveSum(nullptr, bytes, in, out, n), "scan");
+  check(cub::DeviceScan::ExclusiveSum(nullptr, bytes, counts, offsets, n), "scan");
   pass.scratch.resize(bytes);
-  check(cub::DeviceScan::ExclusiveSum(pass.scratch.data(), bytes, in, out, n), "scan");
+  check(cub::DeviceScan::ExclusiveSum(pass.scratch.data(), bytes, counts, offsets, n), "scan");
+  uint32_t last[2];
+  check(cudaMemcpy(&last[0], offsets + n - 1, sizeof(uint32_t), cudaMemcpyDeviceToHost), "scan");
+  check(cudaMemcpy(&last[1], counts + n - 1, sizeof(uint32_t), cudaMemcpyDeviceToHost), "scan");
+  return size_t(last[0]) + last[1];
 }
 
 ShadingData CudaRenderer::Impl::shading_data(PassBuffers& pass, const FrameView& view,
@@ -515,8 +518,7 @@ ShadingData CudaRenderer::Impl::shading_data(PassBuffers& pass, const FrameView&
 
 // vertex → setup → bin → raster of one pass into `ids` (null: depth only) and `depth`. Returns
 // the number of pieces; per-stage times go to `stats` when given.
-size_t CudaRenderer::Impl::run_pass(const FrameView& view, PassBuffers& pass,
-                                    const ShadingData& alpha_base, FrameStats* stats) {
+size_t CudaRenderer::Impl::run_pass(const FrameView& view, PassBuffers& pass, FrameStats* stats) {
   using Clock = std::chrono::steady_clock;
   const size_t nv = scene.vertex_count, nt = scene.triangle_count;
   Clock::time_point t = Clock::now();
@@ -554,16 +556,7 @@ size_t CudaRenderer::Impl::run_pass(const FrameView& view, PassBuffers& pass,
         in, nt, pass.sources.data(), pass.slots.data(), pass.slot_attributes.data(),
         pass.piece_count.data(), pass.survived.data());
     check_launch("setup kernel");
-    scan(pass, pass.piece_count.data(), pass.piece_offset.data(), nt);
-    uint32_t last_offset, last_count;
-    pass.piece_offset.download(&last_offset, 0);
-    check(cudaMemcpy(&last_offset, pass.piece_offset.data() + nt - 1, sizeof(uint32_t),
-                     cudaMemcpyDeviceToHost),
-          "piece count");
-    check(cudaMemcpy(&last_count, pass.piece_count.data() + nt - 1, sizeof(uint32_t),
-                     cudaMemcpyDeviceToHost),
-          "piece count");
-    pass.pieces = size_t(last_offset) + last_count;
+    pass.pieces = scan(pass, pass.piece_count.data(), pass.piece_offset.data(), nt);
     pass.setups.resize(pass.pieces);
     pass.attributes.resize(pass.pieces);
     compact_kernel<<<blocks_for(nt, kThreads), kThreads>>>(
@@ -602,15 +595,7 @@ size_t CudaRenderer::Impl::run_pass(const FrameView& view, PassBuffers& pass,
     tile_count_kernel<<<blocks_for(np, kThreads), kThreads>>>(np, pass.setups.data(),
                                                               pass.tile_count.data());
     check_launch("tile count kernel");
-    scan(pass, pass.tile_count.data(), pass.tile_offset.data(), np);
-    uint32_t last_offset, last_count;
-    check(cudaMemcpy(&last_offset, pass.tile_offset.data() + np - 1, sizeof(uint32_t),
-                     cudaMemcpyDeviceToHost),
-          "pair count");
-    check(cudaMemcpy(&last_count, pass.tile_count.data() + np - 1, sizeof(uint32_t),
-                     cudaMemcpyDeviceToHost),
-          "pair count");
-    const size_t pairs = size_t(last_offset) + last_count;
+    const size_t pairs = scan(pass, pass.tile_count.data(), pass.tile_offset.data(), np);
     pass.keys.resize(pairs);
     pass.values.resize(pairs);
     pass.sorted_keys.resize(pairs);
@@ -636,7 +621,6 @@ size_t CudaRenderer::Impl::run_pass(const FrameView& view, PassBuffers& pass,
     check_launch("tile ranges kernel");
   }
   if (stats) stats->bin_ms = elapsed_ms(t);
-  (void)alpha_base;
   return pass.pieces;
 }
 
@@ -655,8 +639,8 @@ void CudaRenderer::Impl::draw_shadow_maps(const SceneData& s, const RenderOption
     for (size_t f = 0; f < plan.faces.size(); ++f) {
       ShadowFace& face = plan.faces[f];
       const FrameView view = shadow_face_view(plan, face);
+      run_pass(view, shadow_pass, nullptr);
       const ShadingData alpha = shading_data(shadow_pass, view, options, s);
-      run_pass(view, shadow_pass, alpha, nullptr);
       DeviceShadowFace& target = shadow_faces[l][f];
       target.depth.resize(size_t(size) * size);
       const size_t tiles = size_t(shadow_pass.tiles_x) * shadow_pass.tiles_y;
@@ -749,9 +733,7 @@ FrameStats CudaRenderer::render(const SceneData& s, const Camera& camera,
 
   const FrameView view = camera_view(camera, options);
   PassBuffers& pass = d.image_pass;
-  const ShadingData shading = d.shading_data(pass, view, options, s);
-  d.run_pass(view, pass, shading, &stats);
-  // The ShadingData was made before the pass sized its arrays: remake it with their addresses.
+  d.run_pass(view, pass, &stats);
   const ShadingData data = d.shading_data(pass, view, options, s);
 
   t = Clock::now();
