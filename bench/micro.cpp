@@ -104,7 +104,7 @@ void BM_Bin(benchmark::State& state) {
   run_setup(in.vertices, in.sources, view, 1, chunks, triangles, attributes);
   TileBins bins;
   for (auto _ : state) {
-    run_bin(triangles, view, bins);
+    run_bin(triangles, view, 1, bins);
     benchmark::DoNotOptimize(bins.triangles.data());
   }
   state.SetItemsProcessed(state.iterations() * count);
@@ -128,7 +128,7 @@ void BM_RasterTile(benchmark::State& state) {
   std::vector<TriangleAttributes> attributes;
   run_setup(in.vertices, in.sources, view, 1, chunks, triangles, attributes);
   TileBins bins;
-  run_bin(triangles, view, bins);
+  run_bin(triangles, view, 1, bins);
   VisibilityBuffer visibility;
   visibility.width = visibility.height = kTileSize;
   visibility.samples = samples;

@@ -152,7 +152,7 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
   stats.triangles_after_clip = counts.after_clip;
 
   t = Clock::now();
-  run_bin(triangles_, view, bins_);
+  run_bin(triangles_, view, stats.threads, bins_);
   stats.bin_ms = elapsed_ms(t);
 
   visibility_.width = view.width;

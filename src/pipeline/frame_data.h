@@ -114,6 +114,8 @@ struct VisibilityBuffer {
 struct TileBins {
   int tiles_x = 0, tiles_y = 0;
   std::vector<std::vector<uint32_t>> triangles;
+  // Scratch of a parallel bin: per thread's range of ids, its own bins (kept between frames).
+  std::vector<std::vector<std::vector<uint32_t>>> range_bins;
 };
 
 // MSAA sample offsets in 1/16 pixel from the pixel centre: the standard D3D patterns (SPEC §4).

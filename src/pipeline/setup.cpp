@@ -26,8 +26,10 @@ SetupCounts setup_range(const VertexBuffer& vertices, const std::vector<SourceTr
     bool survived;
     const int n = setup_triangle(clip, tri.mirrored, tri.alpha_tested, t, params, pieces,
                                  attributes, survived);
-    out.insert(out.end(), pieces, pieces + n);
-    out_attributes.insert(out_attributes.end(), attributes, attributes + n);
+    for (int k = 0; k < n; ++k) {
+      out.push_back(pieces[k]);
+      out_attributes.push_back(attributes[k]);
+    }
     counts.after_cull += survived;
   }
   counts.after_clip = out.size();

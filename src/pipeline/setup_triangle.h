@@ -57,6 +57,15 @@ FACET_HD inline int clip_polygon(const ClipPoint* in, int count, glm::vec4 plane
   return written;
 }
 
+// llround(v · 256) without the library call: v · 256 is exact in double (a float has 24 bits),
+// and so is adding ±0.5 below 2^52, so truncating gives round-half-away-from-zero exactly. Only
+// |v| < 2^22 reaches here (checked by the caller before the result is used).
+FACET_HD inline int64_t round_to_subpixel(float v) {
+  const double scaled = double(v) * kSubpixelScale;
+  const double rounded = std::trunc(scaled + (scaled >= 0.0 ? 0.5 : -0.5));
+  return std::abs(rounded) < 9.0e18 ? int64_t(rounded) : 0;  // NaN, ±inf: dropped by the caller
+}
+
 FACET_HD inline int64_t floor_div(int64_t value, int64_t divisor) {
   int64_t q = value / divisor;
   return (value % divisor != 0 && (value < 0) != (divisor < 0)) ? q - 1 : q;
@@ -190,8 +199,8 @@ FACET_HD inline int setup_triangle(const glm::vec4 clip[3], bool mirrored, bool 
     // overflow the 64-bit edge functions, so it is dropped, not snapped.
     representable = representable && std::abs(x) < 2.0f * kGuardBandPixels &&
                     std::abs(y) < 2.0f * kGuardBandPixels && c.w > 0.0f;
-    screen[k].x = std::llround(double(x) * kSubpixelScale);
-    screen[k].y = std::llround(double(y) * kSubpixelScale);
+    screen[k].x = round_to_subpixel(x);
+    screen[k].y = round_to_subpixel(y);
     screen[k].z = c.z * inv_w * 0.5f + 0.5f;
     screen[k].inv_w = inv_w;
     screen[k].bary = polygon[k].bary;

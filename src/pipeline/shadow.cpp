@@ -37,7 +37,7 @@ void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int t
       run_vertex(scene, view, threads, work.vertices, work.sources);
       run_setup(work.vertices, work.sources, view, threads, work.setup_chunks, work.triangles,
                 work.attributes);
-      run_bin(work.triangles, view, work.bins);
+      run_bin(work.triangles, view, threads, work.bins);
       const ShadingData alpha =
           make_shading_data(scene, work.vertices, work.sources, work.attributes, work.texture_views,
                             view, options.filter, options.anisotropy);

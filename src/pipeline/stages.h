@@ -54,8 +54,10 @@ SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTria
                       const FrameView& view, int threads, SetupChunks& chunks,
                       std::vector<TriangleSetup>& out, std::vector<TriangleAttributes>& attributes);
 
-// bin.cpp: sorts triangle ids into 64×64 tiles, keeping submission order per tile.
-void run_bin(const std::vector<TriangleSetup>& triangles, const FrameView& view, TileBins& bins);
+// bin.cpp: sorts triangle ids into 64×64 tiles, keeping submission order per tile, on up to
+// `threads` threads.
+void run_bin(const std::vector<TriangleSetup>& triangles, const FrameView& view, int threads,
+             TileBins& bins);
 
 // shade.cpp: the ShadingData of a frame or shadow pass, over the views of the scene's textures
 // (make_texture_views).

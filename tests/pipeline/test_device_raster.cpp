@@ -63,7 +63,7 @@ void expect_same_visibility(int samples, unsigned seed) {
   const std::vector<TriangleSetup> setups = scene.setup(&attributes);
   ASSERT_GT(setups.size(), 400u);
   TileBins bins;
-  run_bin(setups, scene.view, bins);
+  run_bin(setups, scene.view, 1, bins);
   VisibilityBuffer cpu;
   cpu.width = cpu.height = kSize;
   cpu.samples = samples;
