@@ -64,6 +64,9 @@ struct SourceTriangle {
 // reads per triangle is here (80 bytes, so that a tile's bin streams through the cache); what
 // shading needs is in the TriangleAttributes of the same index.
 struct TriangleSetup {
+  // Left uninitialised (setup writes every field), so that sizing the frame's arrays costs no
+  // memset: resize() would otherwise zero 80 bytes per triangle, serially, every pass.
+  FACET_HD TriangleSetup() {}
   // Edge function of the edge opposite vertex k: E_k(x, y) = a[k]·x + b[k]·y + c[k] in subpixel
   // units, E_k = 2·area at vertex k, with the D3D10 top-left rule folded into c: c is one less
   // than the exact constant on an edge that is neither top nor left, so that "E_k ≥ 0" is the
@@ -95,6 +98,7 @@ FACET_HD inline int64_t edge_constant(const TriangleSetup& t, int k) {
 // uses per vertex 1/w and the vertex's barycentrics in its SourceTriangle (clipping makes new
 // vertices inside the source triangle).
 struct TriangleAttributes {
+  FACET_HD TriangleAttributes() {}  // as TriangleSetup: no memset when arrays are sized
   int64_t area2;  // twice the area, subpixel² units, > 0
   float inv_w[3];
   glm::vec3 source_bary[3];
