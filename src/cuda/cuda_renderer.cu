@@ -302,14 +302,10 @@ __global__ void shade_kernel(ShadeKernelInputs in, glm::vec3* linear) {
     if (sh.mode == ShadowMode::kRay) {
       ShadowRay ray;
       if (!shadow_ray(d.lights[light], p, n, sh.ray_offset, ray)) return 1.0f;
-      // A hit on an alpha-tested triangle counts only where its alpha is ≥ 0.5, sampled
-      // bilinearly on level 0 as the Embree path does (ray_shadows.cpp).
       auto opaque = [&](uint32_t triangle, float u, float v) {
-        const Material& m = d.materials[sh.triangle_material[triangle]];
-        if (!m.alpha_tested()) return true;
         const uint32_t* c = sh.indices + size_t(triangle) * 3;
-        const glm::vec2 uv = (1.0f - u - v) * sh.uvs[c[0]] + u * sh.uvs[c[1]] + v * sh.uvs[c[2]];
-        return material_alpha(m, d.textures, uv, UvGradient{}, TextureFilter::kBilinear, 1) >= 0.5f;
+        return shadow_hit_opaque(d.materials[sh.triangle_material[triangle]], d.textures,
+                                 sh.uvs[c[0]], sh.uvs[c[1]], sh.uvs[c[2]], u, v);
       };
       return bvh_occluded(sh.bvh, ray.origin, ray.direction, ray.t_max, opaque) ? 0.0f : 1.0f;
     }

@@ -87,20 +87,15 @@ void run_raster_tile_every_triangle(int tile, const TileBins& bins,
   const int x0 = (tile % bins.tiles_x) * kTileSize, y0 = (tile / bins.tiles_x) * kTileSize;
   const int x1 = std::min(x0 + kTileSize, visibility.width),
             y1 = std::min(y0 + kTileSize, visibility.height);
+  const SamplePattern pattern = sample_pattern(1);
   for (int y = y0; y < y1; ++y) {
     for (int x = x0; x < x1; ++x) {
-      const int64_t px = int64_t(x) * kSubpixelScale + kSubpixelScale / 2;
-      const int64_t py = int64_t(y) * kSubpixelScale + kSubpixelScale / 2;
       uint32_t nearest = kNoTriangle;
       float nearest_depth = 1.0f;
       for (uint32_t id = 0; id < triangles.size(); ++id) {
         const TriangleSetup& t = triangles[id];
-        bool inside = true;
-        for (int k = 0; k < 3; ++k)
-          inside = inside && int64_t(t.a[k]) * px + int64_t(t.b[k]) * py + t.c[k] >= 0;
-        if (!inside) continue;
-        const float z = t.z_ref + t.dz_dx * float(px - depth_reference_x(t)) +
-                        t.dz_dy * float(py - depth_reference_y(t));
+        if (!sample_coverage(t, x, y, pattern)) continue;
+        const float z = depth_in_row(t, depth_row(t, y), x);
         if (z < nearest_depth) {
           nearest_depth = z;
           nearest = id;

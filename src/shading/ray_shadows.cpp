@@ -21,18 +21,6 @@
 namespace facet {
 
 #if FACET_HAVE_EMBREE
-namespace {
-
-// Sampled bilinearly on level 0: a shadow ray has no pixel footprint to choose a mip level from,
-// and bilinear keeps the cut edge where the main pass's magnified texture puts it.
-float alpha_at(const Material& m, const TextureView* textures, glm::vec2 uv) {
-  return material_alpha(m, textures, uv, UvGradient{}, TextureFilter::kBilinear, 1);
-}
-
-// Alpha-tested triangles are cut where alpha < 0.5 (SPEC §4).
-constexpr float kAlphaCutoff = 0.5f;
-
-}  // namespace
 
 struct RayShadows::Impl {
   // What the BVH was built from; update() rebuilds when any of it differs.
@@ -83,12 +71,11 @@ void alpha_filter(const RTCFilterFunctionNArguments* args) {
     if (args->valid[i] != -1) continue;
     unsigned prim = RTCHitN_primID(args->hit, args->N, i);
     const Material& material = scene.materials[object.materials[mesh.triangle_material[prim]]];
-    if (!material.alpha_tested()) continue;
-    float u = RTCHitN_u(args->hit, args->N, i), v = RTCHitN_v(args->hit, args->N, i);
     const uint32_t* corner = &mesh.indices[size_t(prim) * 3];
-    glm::vec2 uv =
-        (1.0f - u - v) * mesh.uvs[corner[0]] + u * mesh.uvs[corner[1]] + v * mesh.uvs[corner[2]];
-    if (alpha_at(material, data->impl->texture_views.data(), uv) < kAlphaCutoff) args->valid[i] = 0;
+    if (!shadow_hit_opaque(material, data->impl->texture_views.data(), mesh.uvs[corner[0]],
+                           mesh.uvs[corner[1]], mesh.uvs[corner[2]],
+                           RTCHitN_u(args->hit, args->N, i), RTCHitN_v(args->hit, args->N, i)))
+      args->valid[i] = 0;
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include "core/hd.h"
 #include "scene/scene.h"
+#include "shading/lighting.h"
 
 namespace facet {
 
@@ -51,6 +52,19 @@ FACET_HD inline bool shadow_ray(const Light& light, glm::vec3 p, glm::vec3 n, fl
   ray.direction = to_light / distance;
   ray.t_max = distance * (1.0f - kShadowRayFarShrink);
   return true;
+}
+
+// Whether a ray's hit at barycentrics (u, v) — weights of corners 1 and 2 — on a triangle with
+// corner uvs uv0..uv2 blocks light: alpha-tested materials are cut where alpha < 0.5 (SPEC §4),
+// sampled bilinearly on level 0, since a shadow ray has no pixel footprint to choose a mip level
+// from and bilinear keeps the cut edge where the main pass's magnified texture puts it.
+FACET_HD inline bool shadow_hit_opaque(const Material& material, const TextureView* textures,
+                                       glm::vec2 uv0, glm::vec2 uv1, glm::vec2 uv2, float u,
+                                       float v) {
+  if (!material.alpha_tested()) return true;
+  const glm::vec2 uv = (1.0f - u - v) * uv0 + u * uv1 + v * uv2;
+  return !(material_alpha(material, textures, uv, UvGradient{}, TextureFilter::kBilinear, 1) <
+           0.5f);
 }
 
 }  // namespace facet

@@ -88,14 +88,20 @@ long allocations_in_steady_state(Scene& scene, int warmup = 2, int frames = 3) {
   return allocations.load();
 }
 
-TEST(SteadyState, DemoWithShadowMapsAndMsaaAllocatesNothing) {
+// The demo at width × height on 2 threads.
+Scene small_demo(int width, int height) {
   Scene scene = Scene::demo();
-  scene.options().width = 320;
-  scene.options().height = 180;
+  scene.options().width = width;
+  scene.options().height = height;
+  scene.options().threads = 2;
+  return scene;
+}
+
+TEST(SteadyState, DemoWithShadowMapsAndMsaaAllocatesNothing) {
+  Scene scene = small_demo(320, 180);
   scene.options().msaa = 4;
   scene.options().shadows = ShadowMode::kMap;
   scene.options().shadow_map_size = 256;
-  scene.options().threads = 2;
   EXPECT_EQ(allocations_in_steady_state(scene), 0);
   // The counter does count: a new renderer's first frame allocates its buffers.
   counting = true;
@@ -107,23 +113,17 @@ TEST(SteadyState, DemoWithShadowMapsAndMsaaAllocatesNothing) {
 }
 
 TEST(SteadyState, SupersampledAnisotropicAllocatesNothing) {
-  Scene scene = Scene::demo();
-  scene.options().width = 160;
-  scene.options().height = 90;
+  Scene scene = small_demo(160, 90);
   scene.options().ssaa = 2;
   scene.options().filter = TextureFilter::kAnisotropic;
   scene.options().keep_linear = true;
-  scene.options().threads = 2;
   EXPECT_EQ(allocations_in_steady_state(scene), 0);
 }
 
 TEST(SteadyState, RayShadowsAllocateNothing) {
   if (!kRayShadowsAvailable) GTEST_SKIP() << "no Embree in this build";
-  Scene scene = Scene::demo();
-  scene.options().width = 160;
-  scene.options().height = 90;
+  Scene scene = small_demo(160, 90);
   scene.options().shadows = ShadowMode::kRay;
-  scene.options().threads = 2;
   EXPECT_EQ(allocations_in_steady_state(scene), 0);
 }
 
