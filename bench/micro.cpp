@@ -129,11 +129,9 @@ void BM_RasterTile(benchmark::State& state) {
   run_setup(in.vertices, in.sources, view, 1, chunks, triangles, attributes);
   TileBins bins;
   run_bin(triangles, view, 1, bins);
-  VisibilityBuffer visibility;
-  visibility.width = visibility.height = kTileSize;
-  visibility.samples = samples;
-  visibility.triangle.resize(size_t(kTileSize) * kTileSize * samples);
-  visibility.depth.resize(visibility.triangle.size());
+  std::vector<uint32_t> ids(kTilePixels * samples);
+  std::vector<float> depth(ids.size());
+  const TileSamples tile{0, 0, samples, ids.data(), depth.data()};
   SceneData scene;
   const ShadingData alpha = make_shading_data(scene, in.vertices, in.sources, attributes, {}, view,
                                               TextureFilter::kBilinear, 1);
@@ -141,8 +139,8 @@ void BM_RasterTile(benchmark::State& state) {
   for (const TriangleAttributes& a : attributes)
     area += double(a.area2) / 2.0 / double(kSubpixelScale) / double(kSubpixelScale);
   for (auto _ : state) {
-    run_raster_tile(0, bins, triangles, alpha, visibility);
-    benchmark::DoNotOptimize(visibility.depth.data());
+    run_raster_tile(0, bins, triangles, alpha, kTileSize, kTileSize, tile);
+    benchmark::DoNotOptimize(depth.data());
   }
   state.SetItemsProcessed(state.iterations() * int64_t(triangles.size()));
   state.counters["px/tri"] = area / double(std::max<size_t>(1, triangles.size()));
@@ -293,7 +291,7 @@ void BM_Resolve(benchmark::State& state) {
   Framebuffer out;
   prepare_framebuffer(kWidth, kHeight, false, out);
   for (auto _ : state) {
-    run_resolve(linear, visibility, 1, 1.0f, 0, kHeight, out);
+    run_resolve(linear, visibility, 1, 1.0f, {0, 0, kWidth, kHeight}, out);
     benchmark::DoNotOptimize(out.rgba8.data());
   }
   state.SetItemsProcessed(state.iterations() * int64_t(kWidth) * kHeight);

@@ -260,7 +260,10 @@ __global__ void __launch_bounds__(kRasterThreads)
     const int q = int(threadIdx.x) + p * kRasterThreads;
     const int x = x0 + q % kTileSize, y = y0 + q / kTileSize;
     if (x >= in.width || y >= in.height) continue;
-    const size_t i = (size_t(y) * in.width + x) * samples;
+    // The image's samples are one grid; a shadow face (depth only) is stored tile after tile
+    // (ShadowFace::depth).
+    const size_t i =
+        kWithIds ? (size_t(y) * in.width + x) * samples : size_t(tile) * kTilePixels + size_t(q);
     for (int s = 0; s < samples; ++s) {
       out_depth[i + s] = depth[p][s];
       if (kWithIds) out_ids[i + s] = ids[p][s];
@@ -638,8 +641,8 @@ void CudaRenderer::Impl::draw_shadow_maps(const SceneData& s, const RenderOption
       run_pass(view, shadow_pass, nullptr);
       const ShadingData alpha = shading_data(shadow_pass, view, options, s);
       DeviceShadowFace& target = shadow_faces[l][f];
-      target.depth.resize(size_t(size) * size);
       const size_t tiles = size_t(shadow_pass.tiles_x) * shadow_pass.tiles_y;
+      target.depth.resize(tiles * kTilePixels);  // tile after tile, as ShadowFace::depth
       target.tile_drawn.resize(tiles);
       RasterInputs in{size,
                       size,

@@ -1,5 +1,7 @@
 // Fork-join over an index range: work(i) for every i in [0, count), taken one at a time from a
-// shared atomic counter by `threads` threads (the caller is one of them). Each index is one
+// shared atomic counter by `threads` threads (the caller is one of them). work(i, worker) is
+// also told which of the threads runs it (0..threads-1; the caller is 0), for scratch memory
+// of its own. Each index is one
 // independent unit (a tile, a row band), so results never depend on which thread ran it.
 //
 // The threads are a fixed pool (SPEC §6), started on first use and grown to the largest count
@@ -15,7 +17,10 @@
 #include <condition_variable>
 #include <mutex>
 #include <thread>
+#include <type_traits>
 #include <vector>
+
+#include "core/float_mode.h"
 
 namespace facet {
 
@@ -38,7 +43,7 @@ class WorkerPool {
     const int helpers = std::min(threads, count) - 1;
     std::unique_lock<std::mutex> busy(submit_, std::try_to_lock);
     if (helpers <= 0 || !busy.owns_lock()) {
-      for (int i = 0; i < count; ++i) work(i);
+      for (int i = 0; i < count; ++i) invoke<Work>(&work, i, 0);
       return;
     }
     std::atomic<int> next{0};
@@ -54,29 +59,33 @@ class WorkerPool {
       ++generation_;
     }
     wake_.notify_all();
-    job.execute();
+    job.execute(0);
     std::unique_lock<std::mutex> lock(mutex_);
     finished_.wait(lock, [&] { return remaining_ == 0; });
   }
 
  private:
   struct Job {
-    void (*call)(const void* work, int index) = nullptr;
+    void (*call)(const void* work, int index, int worker) = nullptr;
     const void* work = nullptr;
     std::atomic<int>* next = nullptr;
     int count = 0;
     int helpers = 0;  // workers 0..helpers-1 take part
-    void execute() const {
-      for (int i = (*next)++; i < count; i = (*next)++) call(work, i);
+    void execute(int worker) const {
+      for (int i = (*next)++; i < count; i = (*next)++) call(work, i, worker);
     }
   };
 
   template <typename Work>
-  static void invoke(const void* work, int index) {
-    (*static_cast<const Work*>(work))(index);
+  static void invoke(const void* work, int index, int worker) {
+    if constexpr (std::is_invocable_v<const Work&, int, int>)
+      (*static_cast<const Work*>(work))(index, worker);
+    else
+      (*static_cast<const Work*>(work))(index);
   }
 
   void serve(int index, uint64_t seen) {
+    set_denormals_are_zero();  // the frame's mode (core/float_mode.h): these threads only render
     std::unique_lock<std::mutex> lock(mutex_);
     for (;;) {
       wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
@@ -85,7 +94,7 @@ class WorkerPool {
       if (index >= job_.helpers) continue;  // not asked this time
       const Job job = job_;
       lock.unlock();
-      job.execute();
+      job.execute(index + 1);
       lock.lock();
       if (--remaining_ == 0) finished_.notify_one();
     }

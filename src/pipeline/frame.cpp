@@ -5,12 +5,14 @@
 #include "pipeline/frame.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 #include <string>
 #include <thread>
 
+#include "core/float_mode.h"
 #include "parallel/parallel_for.h"
 
 namespace facet {
@@ -26,22 +28,52 @@ glm::vec3 to_vec3(const Vec3& v) {
   return {v[0], v[1], v[2]};
 }
 
+// Tiles in the order the workers take them: the fullest bins first, so that no long tile is
+// left to start last while the other workers idle; ties in tile order. Every tile is drawn on
+// its own, so the order never changes the image.
+void order_tiles(const TileBins& bins, std::vector<int>& order) {
+  order.resize(bins.triangles.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = int(i);
+  // std::sort, not stable_sort, which would allocate a buffer every frame.
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    const size_t na = bins.triangles[a].size(), nb = bins.triangles[b].size();
+    return na != nb ? na > nb : a < b;
+  });
+}
+
+// The samples and colours of one tile into the whole grid's buffers, for a resolve by rows.
+void copy_tile_to_grid(const TileSamples& tile, const glm::vec3* linear, VisibilityBuffer& grid,
+                       std::vector<glm::vec3>& grid_linear) {
+  const int x1 = std::min(tile.x0 + kTileSize, grid.width);
+  const int y1 = std::min(tile.y0 + kTileSize, grid.height);
+  const size_t row_pixels = size_t(x1 - tile.x0);
+  for (int y = tile.y0; y < y1; ++y) {
+    const size_t from = tile.pixel(tile.x0, y), to = size_t(y) * grid.width + tile.x0;
+    std::copy_n(linear + from, row_pixels, &grid_linear[to]);
+    std::copy_n(tile.depth + from * tile.samples, row_pixels * tile.samples,
+                &grid.depth[to * tile.samples]);
+  }
+}
+
 int worker_count(int requested) {
   if (requested > 0) return requested;
   return std::max(1, int(std::thread::hardware_concurrency()));
 }
 
-// The frame's working memory, estimated before any of it is allocated: per sample a triangle id
-// and a depth, per supersampled pixel a linear colour, per output pixel the Framebuffer (RGBA8,
-// depth, linear) and the largest encoded copy an output file makes (linear .npy, 16 bytes), and
-// per shadow-map face its depth texels.
+// The frame's working memory, estimated before any of it is allocated: per output pixel the
+// Framebuffer (RGBA8, depth, linear) and the largest encoded copy an output file makes (linear
+// .npy, 16 bytes); per sample a depth and per supersampled pixel a linear colour when ssaa does
+// not divide the tile (the whole-grid resolve; otherwise each worker has one tile of them); and
+// per shadow-map face its depth texels, in whole tiles.
 uint64_t frame_bytes(const RenderOptions& o, const SceneData* scene) {
   const uint64_t pixels = uint64_t(o.width) * uint64_t(o.height);
   const uint64_t grid = pixels * uint64_t(o.ssaa) * uint64_t(o.ssaa);
-  uint64_t bytes = grid * uint64_t(o.msaa) * (sizeof(uint32_t) + sizeof(float)) +
-                   grid * sizeof(glm::vec3) + pixels * (4 + sizeof(float) + 3 * sizeof(float) + 16);
+  uint64_t bytes = pixels * (4 + sizeof(float) + 3 * sizeof(float) + 16);
+  if (kTileSize % o.ssaa != 0)
+    bytes += grid * (uint64_t(o.msaa) * sizeof(float) + sizeof(glm::vec3));
   if (scene && o.shadows == ShadowMode::kMap) {
-    const uint64_t face = uint64_t(o.shadow_map_size) * uint64_t(o.shadow_map_size) * sizeof(float);
+    const uint64_t tiles = uint64_t(o.shadow_map_size + kShadowTile - 1) / kShadowTile;
+    const uint64_t face = tiles * tiles * kShadowTile * kShadowTile * sizeof(float);
     for (const Light& light : scene->lights)
       bytes += face * (light.type == LightType::kPoint ? 6 : 1);
   }
@@ -112,6 +144,7 @@ FrameView camera_view(const Camera& camera, const RenderOptions& options) {
 
 FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
                                  const RenderOptions& options, Framebuffer& out) {
+  const DenormalsAreZero denormals_are_zero;  // for this thread; the pool's are set for good
   validate_options(options, scene.limits, &scene);
   validate_camera(camera);
   FrameStats stats;
@@ -155,45 +188,92 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
   run_bin(triangles_, view, stats.threads, bins_);
   stats.bin_ms = elapsed_ms(t);
 
-  visibility_.width = view.width;
-  visibility_.height = view.height;
-  visibility_.samples = view.samples;
-  size_t sample_count = size_t(view.width) * view.height * view.samples;
-  visibility_.triangle.resize(sample_count);
-  visibility_.depth.resize(sample_count);
-  linear_.resize(size_t(view.width) * view.height);
-
   const int tiles = bins_.tiles_x * bins_.tiles_y;
-  t = Clock::now();
   make_texture_views(scene.textures, texture_views_);
   const ShadingData shading =
       make_shading_data(scene, vertices_, sources_, attributes_, texture_views_, view,
                         options.filter, options.anisotropy);
-  if (options.seed_method) {
-    parallel_for(tiles, stats.threads, [&](int tile) {
-      run_raster_tile_every_triangle(tile, bins_, triangles_, visibility_);
-    });
-  } else {
-    parallel_for(tiles, stats.threads,
-                 [&](int tile) { run_raster_tile(tile, bins_, triangles_, shading, visibility_); });
-  }
-  stats.raster_ms = elapsed_ms(t);
-
-  const ShadeInputs inputs{shading, &triangles_, &visibility_, to_vec3(options.background),
-                           shadow_source};
-  t = Clock::now();
-  parallel_for(tiles, stats.threads,
-               [&](int tile) { run_shade_tile(tile, bins_, inputs, linear_); });
-  stats.shade_ms = elapsed_ms(t);
-
-  t = Clock::now();
+  const ShadeInputs inputs{shading, &triangles_, to_vec3(options.background), shadow_source};
   prepare_framebuffer(options.width, options.height, options.keep_linear, out);
-  const int bands = (options.height + kTileSize - 1) / kTileSize;
-  parallel_for(bands, stats.threads, [&](int band) {
-    run_resolve(linear_, visibility_, options.ssaa, options.exposure, band * kTileSize,
-                std::min(options.height, (band + 1) * kTileSize), out);
+  const int ssaa = options.ssaa;
+  // A tile is rasterized, shaded and resolved by one worker, in that worker's own tile of
+  // samples and colours, which stays in its core's cache from tile to tile. When ssaa does not
+  // divide the tile, output pixels straddle tiles: the tiles are then copied into whole-grid
+  // buffers and resolved afterwards, by rows.
+  const bool resolve_in_tile = kTileSize % ssaa == 0;
+  if (!resolve_in_tile) {
+    grid_.width = view.width;
+    grid_.height = view.height;
+    grid_.samples = view.samples;
+    grid_.depth.resize(size_t(view.width) * view.height * view.samples);
+    grid_linear_.resize(size_t(view.width) * view.height);
+  }
+  tile_scratch_.resize(std::max<size_t>(tile_scratch_.size(), size_t(stats.threads)));
+  for (int w = 0; w < stats.threads; ++w) {
+    TileScratch& scratch = tile_scratch_[w];
+    scratch.ids.resize(kTilePixels * view.samples);
+    scratch.depth.resize(kTilePixels * view.samples);
+    scratch.linear.resize(kTilePixels);
+  }
+  const BackgroundPixel background =
+      resolve_in_tile ? resolve_background(inputs.background, ssaa, view.samples, options.exposure)
+                      : BackgroundPixel{};
+  order_tiles(bins_, tile_order_);
+  std::atomic<int64_t> raster_ns{0}, shade_ns{0}, resolve_ns{0};
+  auto add_since = [](std::atomic<int64_t>& total, Clock::time_point& since) {
+    const Clock::time_point now = Clock::now();
+    total.fetch_add(std::chrono::duration_cast<std::chrono::nanoseconds>(now - since).count(),
+                    std::memory_order_relaxed);
+    since = now;
+  };
+  t = Clock::now();
+  parallel_for(tiles, stats.threads, [&](int index, int worker) {
+    const int tile = tile_order_[index];
+    TileScratch& scratch = tile_scratch_[worker];
+    const TileSamples samples{(tile % bins_.tiles_x) * kTileSize,
+                              (tile / bins_.tiles_x) * kTileSize, view.samples, scratch.ids.data(),
+                              scratch.depth.data()};
+    const PixelRect rect{samples.x0 / ssaa, samples.y0 / ssaa,
+                         std::min(samples.x0 + kTileSize, view.width) / ssaa,
+                         std::min(samples.y0 + kTileSize, view.height) / ssaa};
+    Clock::time_point since = Clock::now();
+    // Binning is conservative, so a tile with an empty bin holds only background (the seed
+    // method's every-triangle test would find nothing there either).
+    if (bins_.triangles[tile].empty() && resolve_in_tile) {
+      fill_background(background, rect, out);
+      add_since(resolve_ns, since);
+      return;
+    }
+    if (options.seed_method)
+      run_raster_tile_every_triangle(triangles_, view.width, view.height, samples);
+    else
+      run_raster_tile(tile, bins_, triangles_, shading, view.width, view.height, samples);
+    add_since(raster_ns, since);
+    run_shade_tile(inputs, view.width, view.height, samples, scratch.linear.data());
+    add_since(shade_ns, since);
+    if (resolve_in_tile)
+      run_resolve_tile(samples, scratch.linear.data(), ssaa, options.exposure, rect, out);
+    else
+      copy_tile_to_grid(samples, scratch.linear.data(), grid_, grid_linear_);
+    add_since(resolve_ns, since);
   });
-  stats.resolve_ms = elapsed_ms(t);
+  // The pass's wall time, split between its stages in proportion to the workers' time in each.
+  const double pass_ms = elapsed_ms(t);
+  const double worker_ns = std::max<double>(1.0, double(raster_ns + shade_ns + resolve_ns));
+  stats.raster_ms = pass_ms * double(raster_ns) / worker_ns;
+  stats.shade_ms = pass_ms * double(shade_ns) / worker_ns;
+  stats.resolve_ms = pass_ms * double(resolve_ns) / worker_ns;
+
+  if (!resolve_in_tile) {
+    t = Clock::now();
+    const int bands = (options.height + kTileSize - 1) / kTileSize;
+    parallel_for(bands, stats.threads, [&](int band) {
+      const PixelRect rows{0, band * kTileSize, options.width,
+                           std::min(options.height, (band + 1) * kTileSize)};
+      run_resolve(grid_linear_, grid_, ssaa, options.exposure, rows, out);
+    });
+    stats.resolve_ms += elapsed_ms(t);
+  }
   stats.total_ms = elapsed_ms(frame_start);
   return stats;
 }

@@ -19,8 +19,17 @@ class FrameRenderer {
   std::vector<TriangleSetup> triangles_;
   std::vector<TriangleAttributes> attributes_;
   TileBins bins_;
-  VisibilityBuffer visibility_;
-  std::vector<glm::vec3> linear_;
+  // Per worker, the tile it is drawing: samples and shaded colours (kTilePixels each).
+  struct TileScratch {
+    std::vector<uint32_t> ids;
+    std::vector<float> depth;
+    std::vector<glm::vec3> linear;
+  };
+  std::vector<TileScratch> tile_scratch_;
+  // The whole sample grid, only for an ssaa that does not divide kTileSize.
+  VisibilityBuffer grid_;
+  std::vector<glm::vec3> grid_linear_;
+  std::vector<int> tile_order_;  // the tile pass's order (kept: no allocation per frame)
   std::vector<TextureView> texture_views_;
   ShadowWork shadow_work_;
   ShadowMapSet shadow_maps_;

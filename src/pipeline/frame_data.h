@@ -1,5 +1,5 @@
 // The plain data that flows between the stages of one frame (SPEC §6):
-//   vertex → VertexBuffer → setup → TriangleSetup[] → bin → TileBins → raster → VisibilityBuffer
+//   vertex → VertexBuffer → setup → TriangleSetup[] → bin → TileBins → raster → TileSamples
 //   → shade → linear colour per pixel → resolve → Framebuffer.
 // The numbers that bound the fixed-point maths live here, next to the types that depend on them.
 #pragma once
@@ -99,19 +99,32 @@ FACET_HD inline int64_t edge_constant(const TriangleSetup& t, int k) {
 // vertices inside the source triangle).
 struct TriangleAttributes {
   FACET_HD TriangleAttributes() {}  // as TriangleSetup: no memset when arrays are sized
-  int64_t area2;  // twice the area, subpixel² units, > 0
+  int64_t area2;                    // twice the area, subpixel² units, > 0
   float inv_w[3];
   glm::vec3 source_bary[3];
   uint32_t source;   // index into the frame's SourceTriangle list
   bool back_facing;  // seen from behind (kept only with cull none/front)
 };
 
-// Per sample: the id (index into TriangleSetup[]) of the nearest triangle and its depth.
-// Depth-only passes leave `triangle` empty.
+// One tile's samples, as the raster writes them and shade and resolve read them: per sample the
+// id (index into TriangleSetup[]) of the nearest triangle and its depth, for the kTileSize ×
+// kTileSize grid pixels from (x0, y0), row by row. The image pass keeps one such tile per
+// worker, reused tile after tile so that it stays in that core's cache; a shadow face stores
+// its depth as consecutive tiles (shading/shadow_map.h).
+struct TileSamples {
+  int x0 = 0, y0 = 0;
+  int samples = 1;
+  uint32_t* ids = nullptr;  // null in depth-only passes
+  float* depth = nullptr;
+  FACET_HD size_t pixel(int x, int y) const { return size_t(y - y0) * kTileSize + (x - x0); }
+};
+constexpr size_t kTilePixels = size_t(kTileSize) * kTileSize;
+
+// The whole sample grid's depth, for the resolve of an ssaa that does not divide kTileSize
+// (its output pixels straddle tiles), and for tests.
 struct VisibilityBuffer {
   int width = 0, height = 0, samples = 1;
-  std::vector<uint32_t> triangle;  // (y*width + x)*samples + s
-  std::vector<float> depth;
+  std::vector<float> depth;  // (y*width + x)*samples + s
 };
 
 // Tile bins: for each tile, the ids of the triangles that may touch it, in submission order.

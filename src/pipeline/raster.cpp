@@ -1,7 +1,7 @@
-// Raster stage: one tile's bin → that tile of the VisibilityBuffer (triangle id + depth per
-// sample). Edge functions are exact 64-bit integers stepped across the tile, so coverage is
-// exactly SPEC §4's: all three edges ≥ 0 after the top-left bias. Depth test LESS; triangles are
-// visited in submission order, so ties keep the earlier triangle, as in OpenGL.
+// Raster stage: one tile's bin → its TileSamples (triangle id + depth per sample). Edge
+// functions are exact 64-bit integers stepped across the tile, so coverage is exactly SPEC §4's:
+// all three edges ≥ 0 after the top-left bias. Depth test LESS; triangles are visited in submission
+// order, so ties keep the earlier triangle, as in OpenGL.
 #include "pipeline/raster.h"
 
 #include "pipeline/depth_span.h"
@@ -29,37 +29,31 @@ void rasterize_tile_triangle(uint32_t id, const TriangleSetup& t, int x0, int y0
 }  // namespace
 
 void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleSetup>& triangles,
-                     const ShadingData& alpha, VisibilityBuffer& visibility) {
-  const int tile_x0 = (tile % bins.tiles_x) * kTileSize;
-  const int tile_y0 = (tile / bins.tiles_x) * kTileSize;
-  const int tile_x1 = std::min(tile_x0 + kTileSize, visibility.width) - 1;
-  const int tile_y1 = std::min(tile_y0 + kTileSize, visibility.height) - 1;
-  const int samples = visibility.samples;
+                     const ShadingData& alpha, int width, int height, const TileSamples& out) {
+  const int tile_x0 = out.x0, tile_y0 = out.y0;
+  const int tile_x1 = std::min(tile_x0 + kTileSize, width) - 1;
+  const int tile_y1 = std::min(tile_y0 + kTileSize, height) - 1;
+  const int samples = out.samples;
   const SamplePattern& pattern = sample_pattern(samples);
 
   // Clear lazily, tile by tile, just before the tile is drawn.
-  for (int y = tile_y0; y <= tile_y1; ++y) {
-    size_t row = (size_t(y) * visibility.width + tile_x0) * samples;
-    size_t count = size_t(tile_x1 - tile_x0 + 1) * samples;
-    if (!visibility.triangle.empty()) std::fill_n(&visibility.triangle[row], count, kNoTriangle);
-    std::fill_n(&visibility.depth[row], count, 1.0f);
-  }
+  if (out.ids) std::fill_n(out.ids, kTilePixels * samples, kNoTriangle);
+  std::fill_n(out.depth, kTilePixels * samples, 1.0f);
 
-  uint32_t* ids = visibility.triangle.empty() ? nullptr : visibility.triangle.data();
-  float* depths = visibility.depth.data();
-  const size_t width = size_t(visibility.width);
+  uint32_t* ids = out.ids;
+  float* depths = out.depth;
   if (ids == nullptr) {
     // Depth only (shadow maps): no ids to keep.
     for (uint32_t id : bins.triangles[tile])
       rasterize_tile_triangle(
           id, triangles[id], tile_x0, tile_y0, tile_x1, tile_y1, pattern, alpha,
           [&](int x, int y, int s, float z) {
-            size_t i = (size_t(y) * width + x) * samples + s;
+            size_t i = out.pixel(x, y) * samples + s;
             if (z < depths[i]) depths[i] = z;
           },
           [&](int x_first, int x_last, int y, float z_row, int32_t first_offset, float offset) {
             depth_min_span(z_row, triangles[id].dz_dx, first_offset, offset, x_last - x_first + 1,
-                           depths + size_t(y) * width + x_first);
+                           depths + out.pixel(x_first, y));
           });
     return;
   }
@@ -67,29 +61,26 @@ void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleS
     rasterize_tile_triangle(
         id, triangles[id], tile_x0, tile_y0, tile_x1, tile_y1, pattern, alpha,
         [&](int x, int y, int s, float z) {
-          size_t i = (size_t(y) * width + x) * samples + s;
+          size_t i = out.pixel(x, y) * samples + s;
           if (z < depths[i]) {
             depths[i] = z;
             ids[i] = id;
           }
         },
         [&](int x_first, int x_last, int y, float z_row, int32_t first_offset, float offset) {
-          size_t i = size_t(y) * width + x_first;
+          size_t i = out.pixel(x_first, y);
           depth_test_span(z_row, triangles[id].dz_dx, first_offset, offset, x_last - x_first + 1,
                           depths + i, ids + i, id);
         });
   }
 }
 
-void run_raster_tile_every_triangle(int tile, const TileBins& bins,
-                                    const std::vector<TriangleSetup>& triangles,
-                                    VisibilityBuffer& visibility) {
-  const int x0 = (tile % bins.tiles_x) * kTileSize, y0 = (tile / bins.tiles_x) * kTileSize;
-  const int x1 = std::min(x0 + kTileSize, visibility.width),
-            y1 = std::min(y0 + kTileSize, visibility.height);
+void run_raster_tile_every_triangle(const std::vector<TriangleSetup>& triangles, int width,
+                                    int height, const TileSamples& out) {
+  const int x1 = std::min(out.x0 + kTileSize, width), y1 = std::min(out.y0 + kTileSize, height);
   const SamplePattern pattern = sample_pattern(1);
-  for (int y = y0; y < y1; ++y) {
-    for (int x = x0; x < x1; ++x) {
+  for (int y = out.y0; y < y1; ++y) {
+    for (int x = out.x0; x < x1; ++x) {
       uint32_t nearest = kNoTriangle;
       float nearest_depth = 1.0f;
       for (uint32_t id = 0; id < triangles.size(); ++id) {
@@ -101,9 +92,8 @@ void run_raster_tile_every_triangle(int tile, const TileBins& bins,
           nearest = id;
         }
       }
-      const size_t i = size_t(y) * visibility.width + x;
-      visibility.triangle[i] = nearest;
-      visibility.depth[i] = nearest_depth;
+      out.ids[out.pixel(x, y)] = nearest;
+      out.depth[out.pixel(x, y)] = nearest_depth;
     }
   }
 }

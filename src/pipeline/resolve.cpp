@@ -1,6 +1,8 @@
 // Resolve stage: linear colour per sample-grid pixel → the output Framebuffer, row band by row
 // band, by resolve_pixel (pipeline/resolve_pixel.h).
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "pipeline/resolve_pixel.h"
 #include "pipeline/stages.h"
@@ -15,7 +17,7 @@ const SrgbTables& srgb_tables() {
       t.threshold[k] = float(e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4));
     }
     t.threshold[255] = INFINITY;
-    for (int b = 0; b < SrgbTables::kBuckets; ++b) {
+    for (int b = 0; b <= SrgbTables::kBuckets; ++b) {
       float start = float(b) / SrgbTables::kBuckets;
       int code = 0;
       while (code < 255 && t.threshold[code] <= start) ++code;
@@ -34,21 +36,55 @@ void prepare_framebuffer(int width, int height, bool keep_linear, Framebuffer& o
   out.linear.resize(keep_linear ? size_t(width) * height * 3 : 0);
 }
 
+namespace {
+
+void resolve_rect(const ResolveTarget& target, const PixelRect& rect) {
+  for (int y = rect.y0; y < rect.y1; ++y)
+    for (int x = rect.x0; x < rect.x1; ++x) resolve_pixel(target, x, y);
+}
+
+}  // namespace
+
+void run_resolve_tile(const TileSamples& tile, const glm::vec3* linear, int ssaa, float exposure,
+                      const PixelRect& rect, Framebuffer& out) {
+  resolve_rect({linear, tile.depth, kTileSize, tile.samples, ssaa, out.width, exposure,
+                &srgb_tables(), out.rgba8.data(), out.depth.data(),
+                out.linear.empty() ? nullptr : out.linear.data(), tile.x0, tile.y0},
+               rect);
+}
+
 void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& visibility, int ssaa,
-                 float exposure, int row_begin, int row_end, Framebuffer& out) {
-  const ResolveTarget target{linear.data(),
-                             visibility.depth.data(),
-                             visibility.width,
-                             visibility.samples,
-                             ssaa,
-                             out.width,
-                             exposure,
-                             &srgb_tables(),
-                             out.rgba8.data(),
-                             out.depth.data(),
-                             out.linear.empty() ? nullptr : out.linear.data()};
-  for (int y = row_begin; y < row_end; ++y)
-    for (int x = 0; x < out.width; ++x) resolve_pixel(target, x, y);
+                 float exposure, const PixelRect& rect, Framebuffer& out) {
+  resolve_rect({linear.data(), visibility.depth.data(), visibility.width, visibility.samples, ssaa,
+                out.width, exposure, &srgb_tables(), out.rgba8.data(), out.depth.data(),
+                out.linear.empty() ? nullptr : out.linear.data()},
+               rect);
+}
+
+BackgroundPixel resolve_background(glm::vec3 background, int ssaa, int samples, float exposure) {
+  // resolve_pixel itself, on one pixel's worth of background samples, so that a tile no
+  // triangle touches gets exactly the bytes the full resolve would write. A grid width of 0
+  // makes every row of the ssaa×ssaa block read the same ssaa samples.
+  glm::vec3 linear[kTileSize];
+  float depth[kTileSize * 8];
+  std::fill_n(linear, ssaa, background);
+  std::fill_n(depth, ssaa * samples, 1.0f);
+  BackgroundPixel pixel;
+  const ResolveTarget target{linear,   depth,          0,           samples,      ssaa,        1,
+                             exposure, &srgb_tables(), pixel.rgba8, &pixel.depth, pixel.linear};
+  resolve_pixel(target, 0, 0);
+  return pixel;
+}
+
+void fill_background(const BackgroundPixel& pixel, const PixelRect& rect, Framebuffer& out) {
+  for (int y = rect.y0; y < rect.y1; ++y) {
+    const size_t row = size_t(y) * out.width;
+    for (int x = rect.x0; x < rect.x1; ++x) std::memcpy(&out.rgba8[(row + x) * 4], pixel.rgba8, 4);
+    std::fill_n(&out.depth[row + rect.x0], rect.x1 - rect.x0, pixel.depth);
+    if (!out.linear.empty())
+      for (int x = rect.x0; x < rect.x1; ++x)
+        std::memcpy(&out.linear[(row + x) * 3], pixel.linear, sizeof pixel.linear);
+  }
 }
 
 }  // namespace facet

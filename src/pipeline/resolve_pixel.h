@@ -20,19 +20,22 @@ namespace facet {
 struct SrgbTables {
   static constexpr int kBuckets = 4096;
   float threshold[256];
-  uint8_t bucket_code[kBuckets];
+  uint8_t bucket_code[kBuckets + 1];  // bucket kBuckets holds L = 1 exactly: code 255
 };
 const SrgbTables& srgb_tables();  // built once, on first use
 
+// Branch-free: a resolve sees light and dark, in and out of [0, 1], in no order a predictor
+// could learn. The clamp is written so that NaN takes 0, and threshold[255] = ∞ keeps 255.
 FACET_HD inline uint8_t srgb_encode(const SrgbTables& tables, float linear) {
-  if (!(linear > 0.0f)) return 0;  // also NaN
-  if (linear >= 1.0f) return 255;
-  int code = tables.bucket_code[int(linear * SrgbTables::kBuckets)];
-  return uint8_t(code + (linear >= tables.threshold[code] ? 1 : 0));
+  float clamped = linear > 0.0f ? linear : 0.0f;
+  clamped = clamped < 1.0f ? clamped : 1.0f;
+  const int code = tables.bucket_code[int(clamped * SrgbTables::kBuckets)];
+  return uint8_t(code + (clamped >= tables.threshold[code] ? 1 : 0));
 }
 
 // Where resolve_pixel reads and writes: the sample grid (grid_width pixels a row, `samples`
-// depths per pixel) and the output rows of `width` pixels.
+// depths per pixel, its first pixel at grid position (grid_x0, grid_y0): the whole grid, or one
+// tile of it) and the output rows of `width` pixels.
 struct ResolveTarget {
   const glm::vec3* linear_in;  // per sample-grid pixel
   const float* depth_in;       // per sample
@@ -42,6 +45,7 @@ struct ResolveTarget {
   uint8_t* rgba8;     // 4 per output pixel
   float* depth;       // 1 per output pixel
   float* linear_out;  // 3 per output pixel, or null
+  int grid_x0 = 0, grid_y0 = 0;
 };
 
 FACET_HD inline void resolve_pixel(const ResolveTarget& r, int x, int y) {
@@ -50,7 +54,8 @@ FACET_HD inline void resolve_pixel(const ResolveTarget& r, int x, int y) {
   float nearest = 1.0f;
   for (int sy = 0; sy < ssaa; ++sy) {
     for (int sx = 0; sx < ssaa; ++sx) {
-      const size_t p = size_t(y * ssaa + sy) * r.grid_width + size_t(x * ssaa + sx);
+      const size_t p =
+          size_t(y * ssaa + sy - r.grid_y0) * r.grid_width + size_t(x * ssaa + sx - r.grid_x0);
       sum += r.linear_in[p];
       for (int s = 0; s < samples; ++s) {
         const float d = r.depth_in[p * samples + s];

@@ -1,4 +1,4 @@
-// Shade stage: one tile of the VisibilityBuffer → the linear colour of each of its pixels, by
+// Shade stage: one tile's TileSamples → the linear colour of each of its pixels, by
 // shade_visible_pixel (pipeline/shade_pixel.h, shared with the CUDA backend).
 #include <algorithm>
 
@@ -29,26 +29,19 @@ ShadingData make_shading_data(const SceneData& scene, const VertexBuffer& vertic
   return d;
 }
 
-void run_shade_tile(int tile, const TileBins& bins, const ShadeInputs& in,
-                    std::vector<glm::vec3>& linear) {
-  const VisibilityBuffer& vis = *in.visibility;
-  const int x0 = (tile % bins.tiles_x) * kTileSize, y0 = (tile / bins.tiles_x) * kTileSize;
-  const int x1 = std::min(x0 + kTileSize, vis.width), y1 = std::min(y0 + kTileSize, vis.height);
-  if (bins.triangles[tile].empty()) {  // nothing drawn here: background only
-    for (int y = y0; y < y1; ++y)
-      std::fill_n(&linear[size_t(y) * vis.width + x0], x1 - x0, in.background);
-    return;
-  }
+void run_shade_tile(const ShadeInputs& in, int width, int height, const TileSamples& tile,
+                    glm::vec3* linear) {
+  const int x1 = std::min(tile.x0 + kTileSize, width), y1 = std::min(tile.y0 + kTileSize, height);
   const ShadowSource* shadows = in.shadows;
   auto visibility = [shadows](int light, glm::vec3 p, glm::vec3 n) {
     return shadows ? shadows->visibility(size_t(light), p, n) : 1.0f;
   };
-  for (int y = y0; y < y1; ++y)
-    for (int x = x0; x < x1; ++x) {
-      const size_t pixel = size_t(y) * vis.width + x;
+  for (int y = tile.y0; y < y1; ++y)
+    for (int x = tile.x0; x < x1; ++x) {
+      const size_t pixel = tile.pixel(x, y);
       linear[pixel] =
-          shade_visible_pixel(in.data, in.triangles->data(), &vis.triangle[pixel * vis.samples],
-                              vis.samples, x, y, in.background, visibility);
+          shade_visible_pixel(in.data, in.triangles->data(), &tile.ids[pixel * tile.samples],
+                              tile.samples, x, y, in.background, visibility);
     }
 }
 

@@ -41,15 +41,11 @@ void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int t
       const ShadingData alpha =
           make_shading_data(scene, work.vertices, work.sources, work.attributes, work.texture_views,
                             view, options.filter, options.anisotropy);
-      work.visibility.width = work.visibility.height = size;
-      work.visibility.samples = 1;
-      work.visibility.triangle.clear();  // depth only
-      // Draw straight into the face's own storage (kept from the last frame): no copy.
-      work.visibility.depth.swap(face.depth);
-      work.visibility.depth.resize(size_t(size) * size);
-      // Only tiles that some triangle touches are cleared and drawn (ShadowFace::tile_drawn).
+      // Draw straight into the face's own storage (kept from the last frame), tile by tile.
       static_assert(kShadowTile == kTileSize);
       face.tiles_x = work.bins.tiles_x;
+      face.depth.resize(work.bins.triangles.size() * kTilePixels);
+      // Only tiles that some triangle touches are cleared and drawn (ShadowFace::tile_drawn).
       face.tile_drawn.resize(work.bins.triangles.size());
       work.drawn_tiles.clear();
       for (size_t tile = 0; tile < work.bins.triangles.size(); ++tile) {
@@ -57,9 +53,11 @@ void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int t
         if (face.tile_drawn[tile]) work.drawn_tiles.push_back(int(tile));
       }
       parallel_for(int(work.drawn_tiles.size()), threads, [&](int i) {
-        run_raster_tile(work.drawn_tiles[i], work.bins, work.triangles, alpha, work.visibility);
+        const int tile = work.drawn_tiles[i];
+        const TileSamples out{(tile % face.tiles_x) * kTileSize, (tile / face.tiles_x) * kTileSize,
+                              1, nullptr, &face.depth[size_t(tile) * kTilePixels]};
+        run_raster_tile(tile, work.bins, work.triangles, alpha, size, size, out);
       });
-      face.depth.swap(work.visibility.depth);
     }
   }
   set.refresh_views();

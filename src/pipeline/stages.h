@@ -67,28 +67,25 @@ ShadingData make_shading_data(const SceneData& scene, const VertexBuffer& vertic
                               const std::vector<TextureView>& views, const FrameView& view,
                               TextureFilter filter, int anisotropy);
 
-// raster.cpp: clears one tile of the visibility buffer and rasterizes its bin into it;
-// alpha-tested triangles keep only the pixels whose alpha at the centre is ≥ 0.5.
+// raster.cpp: clears the tile `out` (tile `tile` of a width × height sample grid) and
+// rasterizes its bin into it; alpha-tested triangles keep only the pixels whose alpha at the
+// centre is ≥ 0.5.
 void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleSetup>& triangles,
-                     const ShadingData& alpha, VisibilityBuffer& visibility);
-
+                     const ShadingData& alpha, int width, int height, const TileSamples& out);
 // raster.cpp: the seed renderer's method, for `facet bench --seed-method` only: every pixel of
 // the tile tested against every triangle of the frame, at the pixel centre, one sample.
-void run_raster_tile_every_triangle(int tile, const TileBins& bins,
-                                    const std::vector<TriangleSetup>& triangles,
-                                    VisibilityBuffer& visibility);
-
-// shade.cpp: shades one tile: the MSAA-averaged linear colour of each of its pixels.
+void run_raster_tile_every_triangle(const std::vector<TriangleSetup>& triangles, int width,
+                                    int height, const TileSamples& out);
+// shade.cpp: shades one tile: the MSAA-averaged linear colour of each of its pixels, into
+// `linear` (kTilePixels, laid out as the tile's samples).
 struct ShadeInputs {
   ShadingData data;
   const std::vector<TriangleSetup>* triangles;
-  const VisibilityBuffer* visibility;
   glm::vec3 background;
   const ShadowSource* shadows;  // null: shadows off
 };
-void run_shade_tile(int tile, const TileBins& bins, const ShadeInputs& in,
-                    std::vector<glm::vec3>& linear);
-
+void run_shade_tile(const ShadeInputs& in, int width, int height, const TileSamples& tile,
+                    glm::vec3* linear);
 // shadow.cpp: draws the depth of every face of every light's shadow map with the stages above
 // (depth only, no face culling, slope-scaled bias). `work` is scratch reused between frames.
 struct ShadowWork {
@@ -98,7 +95,6 @@ struct ShadowWork {
   std::vector<TriangleSetup> triangles;
   std::vector<TriangleAttributes> attributes;
   TileBins bins;
-  VisibilityBuffer visibility;
   std::vector<int> drawn_tiles;
   std::vector<TextureView> texture_views;
 };
@@ -123,10 +119,27 @@ struct ShadowMapKey {
 void shadow_map_key(const SceneData& scene, const RenderOptions& options, ShadowMapKey& key);
 
 // resolve.cpp: averages ssaa×ssaa blocks, applies exposure and sRGB, and writes the nearest
-// covered depth per output pixel, for output rows [row_begin, row_end) of a framebuffer that
+// covered depth per output pixel, for the output pixels in `rect` of a framebuffer that
 // prepare_framebuffer sized.
+struct PixelRect {
+  int x0, y0, x1, y1;  // [x0, x1) × [y0, y1)
+};
 void prepare_framebuffer(int width, int height, bool keep_linear, Framebuffer& out);
+// The resolve of the output pixels of one tile, from its samples and shaded colours (ssaa must
+// divide kTileSize), and of any rectangle, from the whole sample grid's.
+void run_resolve_tile(const TileSamples& tile, const glm::vec3* linear, int ssaa, float exposure,
+                      const PixelRect& rect, Framebuffer& out);
 void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& visibility, int ssaa,
-                 float exposure, int row_begin, int row_end, Framebuffer& out);
+                 float exposure, const PixelRect& rect, Framebuffer& out);
+// What the resolve writes for an output pixel all of whose samples are background, and the
+// fill of a rectangle with it: the resolve of a tile no triangle touches, without its samples.
+struct BackgroundPixel {
+  uint8_t rgba8[4];
+  float depth;
+  float linear[3];
+};
+// ssaa must divide kTileSize, and samples be at most 8.
+BackgroundPixel resolve_background(glm::vec3 background, int ssaa, int samples, float exposure);
+void fill_background(const BackgroundPixel& pixel, const PixelRect& rect, Framebuffer& out);
 
 }  // namespace facet

@@ -30,7 +30,10 @@ class ShadowSource {
 struct ShadowFace {
   glm::mat4 view_projection{1.0f};
   glm::vec3 forward{0.0f}, right{0.0f}, up{0.0f};  // cube faces: the face's axes, for taps
-  std::vector<float> depth;  // size × size window depths, rows top first, 1 = nothing
+  // size × size window depths, 1 = nothing, stored tile after tile (row-major tiles of
+  // kShadowTile × kShadowTile texels, rows top first): a 3×3 PCF tap then reads three rows
+  // 256 bytes apart, not a whole map row apart — a few cache lines of one page.
+  std::vector<float> depth;
   // One flag per kShadowTile × kShadowTile tile: whether anything was drawn there. Tiles no
   // triangle touches are neither cleared nor drawn, and read as "nothing" (depth 1).
   std::vector<uint8_t> tile_drawn;
@@ -102,12 +105,19 @@ FACET_HD inline bool project(const ShadowFaceView& face, int size, glm::vec3 p, 
   return depth <= 1.0f;
 }
 
+// Where texel (i, j) of a face is stored (ShadowFace::depth).
+FACET_HD inline size_t texel_index(const ShadowFaceView& face, int i, int j) {
+  const size_t tile = size_t(j / kShadowTile) * face.tiles_x + i / kShadowTile;
+  return tile * (kShadowTile * kShadowTile) + size_t(j % kShadowTile) * kShadowTile +
+         i % kShadowTile;
+}
+
 // 1 when the texel (i, j) of the face holds nothing nearer than `depth`; taps off the map see
 // no occluder.
 FACET_HD inline float lit(const ShadowFaceView& face, int size, int i, int j, float depth) {
   if (i < 0 || j < 0 || i >= size || j >= size) return 1.0f;
   if (!face.tile_drawn[size_t(j / kShadowTile) * face.tiles_x + i / kShadowTile]) return 1.0f;
-  return face.depth[size_t(j) * size + i] >= depth ? 1.0f : 0.0f;
+  return face.depth[texel_index(face, i, j)] >= depth ? 1.0f : 0.0f;
 }
 
 // The number of lit taps among the 3×3 around texel (ci, cj), all nine on the map. Most such
@@ -123,9 +133,9 @@ FACET_HD inline float lit_3x3_inside(const ShadowFaceView& face, int size, int c
     return sum;
   }
   if (!face.tile_drawn[size_t(ty) * face.tiles_x + tx]) return 9.0f;
-  const float* row = face.depth + size_t(cj - 1) * size + (ci - 1);
+  const float* row = face.depth + texel_index(face, ci - 1, cj - 1);
   int count = 0;
-  for (int dj = 0; dj < 3; ++dj, row += size)
+  for (int dj = 0; dj < 3; ++dj, row += kShadowTile)
     count += int(row[0] >= depth) + int(row[1] >= depth) + int(row[2] >= depth);
   return float(count);
 }

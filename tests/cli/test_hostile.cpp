@@ -442,8 +442,9 @@ std::vector<Case> hostile_cases(const fs::path& root) {
 
   // ---- flags ------------------------------------------------------------------------------
   add(
-      "--size 16384x16384 --msaa 8 (over --max-memory)", [](const fs::path&, const fs::path&) {},
-      {"demo", "--size", "16384x16384", "--msaa", "8"}, "");
+      "--size 16384x16384 --msaa 8 (over --max-memory 4 GiB)",
+      [](const fs::path&, const fs::path&) {},
+      {"demo", "--size", "16384x16384", "--msaa", "8", "--max-memory", "4294967296"}, "");
   add(
       "--threads 100000", [](const fs::path&, const fs::path&) {}, {"demo", "--threads", "100000"},
       "");

@@ -64,14 +64,18 @@ void expect_same_visibility(int samples, unsigned seed) {
   ASSERT_GT(setups.size(), 400u);
   TileBins bins;
   run_bin(setups, scene.view, 1, bins);
-  VisibilityBuffer cpu;
-  cpu.width = cpu.height = kSize;
-  cpu.samples = samples;
-  cpu.triangle.resize(size_t(kSize) * kSize * samples);
-  cpu.depth.resize(cpu.triangle.size());
+  // The CPU raster's tiles, one after another.
+  const int tiles = bins.tiles_x * bins.tiles_y;
+  std::vector<uint32_t> cpu_ids(size_t(tiles) * kTilePixels * samples);
+  std::vector<float> cpu_depth(cpu_ids.size());
   const ShadingData no_alpha{};  // no triangle is alpha-tested
-  for (int tile = 0; tile < bins.tiles_x * bins.tiles_y; ++tile)
-    run_raster_tile(tile, bins, setups, no_alpha, cpu);
+  auto tile_samples = [&](int tile) {
+    const size_t at = size_t(tile) * kTilePixels * samples;
+    return TileSamples{(tile % bins.tiles_x) * kTileSize, (tile / bins.tiles_x) * kTileSize,
+                       samples, &cpu_ids[at], &cpu_depth[at]};
+  };
+  for (int tile = 0; tile < tiles; ++tile)
+    run_raster_tile(tile, bins, setups, no_alpha, kSize, kSize, tile_samples(tile));
 
   const SamplePattern pattern = sample_pattern(samples);
   size_t covered = 0;
@@ -81,9 +85,10 @@ void expect_same_visibility(int samples, unsigned seed) {
       float depth[8];
       uint32_t ids[8];
       device_pixel(setups, bins.triangles[tile], pattern, x, y, depth, ids);
+      const TileSamples cpu = tile_samples(tile);
       for (int s = 0; s < samples; ++s) {
-        const size_t i = (size_t(y) * kSize + x) * samples + s;
-        ASSERT_EQ(ids[s], cpu.triangle[i]) << "pixel " << x << "," << y << " sample " << s;
+        const size_t i = cpu.pixel(x, y) * samples + s;
+        ASSERT_EQ(ids[s], cpu.ids[i]) << "pixel " << x << "," << y << " sample " << s;
         ASSERT_EQ(std::memcmp(&depth[s], &cpu.depth[i], sizeof(float)), 0)
             << "pixel " << x << "," << y << " sample " << s << ": " << depth[s] << " vs "
             << cpu.depth[i];
