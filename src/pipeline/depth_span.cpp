@@ -23,49 +23,43 @@ HWY_INLINE hn::Vec<DF> span_depth(DF df, DI di, float z_row, float dz_dx, int32_
   return hn::Add(z, hn::Set(df, depth_offset));
 }
 
-inline float scalar_depth(float z_row, float dz_dx, int32_t first_offset, float depth_offset,
-                          int j) {
-  return (z_row + dz_dx * float(first_offset + 256 * j)) + depth_offset;
+// Lanes whose bit is set in `covered`, for the lane block starting at pixel j.
+template <class DF>
+HWY_INLINE hn::Mask<DF> covered_lanes(DF df, uint32_t covered, int j) {
+  const hn::RebindToUnsigned<DF> du;
+  const auto bit = hn::Shl(hn::Set(du, 1u), hn::Iota(du, 0));
+  return hn::RebindMask(df, hn::Ne(hn::And(hn::Set(du, covered >> j), bit), hn::Zero(du)));
 }
 
-void DepthTestSpan(float z_row, float dz_dx, int32_t first_offset, float depth_offset, int count,
-                   float* HWY_RESTRICT depths, uint32_t* HWY_RESTRICT ids, uint32_t id) {
-  const hn::ScalableTag<float> df;
+// At most 8 lanes: a block row is 8 pixels (raster.h kRasterBlock), all in the tile's row, so
+// whole lane blocks are read and written back, unchanged where not covered or not nearer.
+using BlockRow = hn::CappedTag<float, 8>;
+
+void DepthTestSpan(float z_row, float dz_dx, int32_t first_offset, float depth_offset,
+                   uint32_t covered, float* HWY_RESTRICT depths, uint32_t* HWY_RESTRICT ids,
+                   uint32_t id) {
+  const BlockRow df;
   const hn::RebindToSigned<decltype(df)> di;
   const hn::RebindToUnsigned<decltype(df)> du;
-  const int lanes = int(hn::Lanes(df));
-  int j = 0;
-  for (; j + lanes <= count; j += lanes) {
+  for (int j = 0; j < 8; j += int(hn::Lanes(df))) {
     const auto z = span_depth(df, di, z_row, dz_dx, first_offset, depth_offset, j);
     const auto d = hn::LoadU(df, depths + j);
-    const auto nearer = hn::Lt(z, d);
+    const auto nearer = hn::And(covered_lanes(df, covered, j), hn::Lt(z, d));
     hn::StoreU(hn::IfThenElse(nearer, z, d), df, depths + j);
     const auto old_ids = hn::LoadU(du, ids + j);
     hn::StoreU(hn::IfThenElse(hn::RebindMask(du, nearer), hn::Set(du, id), old_ids), du, ids + j);
   }
-  for (; j < count; ++j) {
-    const float z = scalar_depth(z_row, dz_dx, first_offset, depth_offset, j);
-    if (z < depths[j]) {
-      depths[j] = z;
-      ids[j] = id;
-    }
-  }
 }
 
-void DepthMinSpan(float z_row, float dz_dx, int32_t first_offset, float depth_offset, int count,
-                  float* HWY_RESTRICT depths) {
-  const hn::ScalableTag<float> df;
+void DepthMinSpan(float z_row, float dz_dx, int32_t first_offset, float depth_offset,
+                  uint32_t covered, float* HWY_RESTRICT depths) {
+  const BlockRow df;
   const hn::RebindToSigned<decltype(df)> di;
-  const int lanes = int(hn::Lanes(df));
-  int j = 0;
-  for (; j + lanes <= count; j += lanes) {
+  for (int j = 0; j < 8; j += int(hn::Lanes(df))) {
     const auto z = span_depth(df, di, z_row, dz_dx, first_offset, depth_offset, j);
     const auto d = hn::LoadU(df, depths + j);
-    hn::StoreU(hn::IfThenElse(hn::Lt(z, d), z, d), df, depths + j);
-  }
-  for (; j < count; ++j) {
-    const float z = scalar_depth(z_row, dz_dx, first_offset, depth_offset, j);
-    if (z < depths[j]) depths[j] = z;
+    const auto nearer = hn::And(covered_lanes(df, covered, j), hn::Lt(z, d));
+    hn::StoreU(hn::IfThenElse(nearer, z, d), df, depths + j);
   }
 }
 
@@ -86,15 +80,15 @@ HWY_EXPORT(DepthTestSpan);
 HWY_EXPORT(DepthMinSpan);
 HWY_EXPORT(TargetName);
 
-void depth_test_span(float z_row, float dz_dx, int32_t first_offset, float depth_offset, int count,
-                     float* depths, uint32_t* ids, uint32_t id) {
+void depth_test_span(float z_row, float dz_dx, int32_t first_offset, float depth_offset,
+                     uint32_t covered, float* depths, uint32_t* ids, uint32_t id) {
   HWY_DYNAMIC_DISPATCH(DepthTestSpan)
-  (z_row, dz_dx, first_offset, depth_offset, count, depths, ids, id);
+  (z_row, dz_dx, first_offset, depth_offset, covered, depths, ids, id);
 }
 
-void depth_min_span(float z_row, float dz_dx, int32_t first_offset, float depth_offset, int count,
-                    float* depths) {
-  HWY_DYNAMIC_DISPATCH(DepthMinSpan)(z_row, dz_dx, first_offset, depth_offset, count, depths);
+void depth_min_span(float z_row, float dz_dx, int32_t first_offset, float depth_offset,
+                    uint32_t covered, float* depths) {
+  HWY_DYNAMIC_DISPATCH(DepthMinSpan)(z_row, dz_dx, first_offset, depth_offset, covered, depths);
 }
 
 const char* simd_target_name() {

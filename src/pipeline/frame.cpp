@@ -1,7 +1,7 @@
 // The frame: vertex → setup → bin → raster → shade → resolve (SPEC §6), with a timer per stage.
-// Tiles are independent once binned, so raster+shade run tile by tile on a set of worker
-// threads taking tiles from a shared counter; a tile's triangles are always visited in
-// submission order, so the image is the same for every thread count.
+// Tiles are independent once binned, so raster, shade and resolve run as one pass, tile by tile,
+// on a set of worker threads taking tiles from a shared counter; a tile's triangles are always
+// visited in submission order, so the image is the same for every thread count.
 #include "pipeline/frame.h"
 
 #include <algorithm>

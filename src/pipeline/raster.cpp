@@ -51,9 +51,10 @@ void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleS
             size_t i = out.pixel(x, y) * samples + s;
             if (z < depths[i]) depths[i] = z;
           },
-          [&](int x_first, int x_last, int y, float z_row, int32_t first_offset, float offset) {
-            depth_min_span(z_row, triangles[id].dz_dx, first_offset, offset, x_last - x_first + 1,
-                           depths + out.pixel(x_first, y));
+          [&](int x_block, int y, float z_row, int32_t first_offset, float offset,
+              uint32_t covered) {
+            depth_min_span(z_row, triangles[id].dz_dx, first_offset, offset, covered,
+                           depths + out.pixel(x_block, y));
           });
     return;
   }
@@ -67,10 +68,10 @@ void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleS
             ids[i] = id;
           }
         },
-        [&](int x_first, int x_last, int y, float z_row, int32_t first_offset, float offset) {
-          size_t i = out.pixel(x_first, y);
-          depth_test_span(z_row, triangles[id].dz_dx, first_offset, offset, x_last - x_first + 1,
-                          depths + i, ids + i, id);
+        [&](int x_block, int y, float z_row, int32_t first_offset, float offset, uint32_t covered) {
+          size_t i = out.pixel(x_block, y);
+          depth_test_span(z_row, triangles[id].dz_dx, first_offset, offset, covered, depths + i,
+                          ids + i, id);
         });
   }
 }

@@ -19,10 +19,12 @@ constexpr int kRasterBlock = 8;
 // triangles, evaluated at the pixel centre like the shading — and if it passes calls
 // visit(x, y, sample, depth) for each covered sample.
 //
-// With one sample per pixel, a run of pixels wholly inside the triangle may instead go to
-// span(x_first, x_last, y, z_row, first_offset, depth_offset) — the depth of pixel x is
-// (z_row + dz_dx · float(first_offset + 256·(x − x_first))) + depth_offset, exactly what visit()
-// would have been given — so that it can be tested with SIMD (depth_span.h). NoSpan: never.
+// With one sample per pixel, the rows of a block may instead go to
+// span(x_block, y, z_row, first_offset, depth_offset, covered): the covered pixels (bit j of
+// `covered`: pixel x_block + j; x_block is 8-aligned) of the block's row y, where pixel x has
+// depth (z_row + dz_dx · float(first_offset + 256·(x − x_block))) + depth_offset — exactly what
+// visit() would have been given — so that they can be tested with SIMD (depth_span.h).
+// NoSpan: never.
 struct NoSpan {};
 
 // The exact maths of coverage and depth, shared with the CUDA raster (core/hd.h), which evaluates
@@ -124,9 +126,21 @@ FACET_HD inline void rasterize_triangle(const TriangleSetup& t, int x0, int y0, 
                 e2 = e_block[2] + step_y[2] * (y - by);
         const float z_row = depth_row(t, y);
         if constexpr (kSpans) {
-          if (inside && samples == 1) {
-            span(bx, bx1, y, z_row, int32_t(cx - x_ref + int64_t(bx - x0) * kSubpixelScale),
-                 depth_offset[0]);
+          if (samples == 1) {
+            // The row's coverage as a bit mask, branch-free; the depth test then runs on SIMD
+            // lanes whichever pixels the edge left in.
+            const int x_block = bx & ~(kRasterBlock - 1);
+            uint32_t covered = 0;
+            for (int x = bx; x <= bx1; ++x) {
+              const int64_t i = x - bx;
+              const int64_t any_negative = (e0 + sample_offset[0][0] + step_x[0] * i) |
+                                           (e1 + sample_offset[0][1] + step_x[1] * i) |
+                                           (e2 + sample_offset[0][2] + step_x[2] * i);
+              covered |= uint32_t(inside || any_negative >= 0) << (x - x_block);
+            }
+            if (covered)
+              span(x_block, y, z_row, int32_t(cx - x_ref + int64_t(x_block - x0) * kSubpixelScale),
+                   depth_offset[0], covered);
             continue;
           }
         }
