@@ -58,12 +58,13 @@ FACET_HD inline int clip_polygon(const ClipPoint* in, int count, glm::vec4 plane
 }
 
 // llround(v · 256) without the library call: v · 256 is exact in double (a float has 24 bits),
-// and so is adding ±0.5 below 2^52, so truncating gives round-half-away-from-zero exactly. Only
-// |v| < 2^22 reaches here (checked by the caller before the result is used).
+// and so is adding ±0.5 below 2^52, so truncating gives round-half-away-from-zero exactly. The
+// conversion to int64 itself truncates (one cvttsd2si; x86-64's baseline has no roundsd for
+// std::trunc). Only |v| < 2^22 reaches here (checked by the caller before the result is used).
 FACET_HD inline int64_t round_to_subpixel(float v) {
   const double scaled = double(v) * kSubpixelScale;
-  const double rounded = std::trunc(scaled + (scaled >= 0.0 ? 0.5 : -0.5));
-  return std::abs(rounded) < 9.0e18 ? int64_t(rounded) : 0;  // NaN, ±inf: dropped by the caller
+  const double biased = scaled + (scaled >= 0.0 ? 0.5 : -0.5);
+  return std::abs(biased) < 9.0e18 ? int64_t(biased) : 0;  // NaN, ±inf: dropped by the caller
 }
 
 FACET_HD inline int64_t floor_div(int64_t value, int64_t divisor) {
