@@ -5,7 +5,6 @@
 #include "pipeline/frame.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
@@ -219,11 +218,11 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
       resolve_in_tile ? resolve_background(inputs.background, ssaa, view.samples, options.exposure)
                       : BackgroundPixel{};
   order_tiles(bins_, tile_order_);
-  std::atomic<int64_t> raster_ns{0}, shade_ns{0}, resolve_ns{0};
-  auto add_since = [](std::atomic<int64_t>& total, Clock::time_point& since) {
+  for (TileScratch& scratch : tile_scratch_)
+    scratch.raster_ns = scratch.shade_ns = scratch.resolve_ns = 0;
+  auto add_since = [](int64_t& total, Clock::time_point& since) {
     const Clock::time_point now = Clock::now();
-    total.fetch_add(std::chrono::duration_cast<std::chrono::nanoseconds>(now - since).count(),
-                    std::memory_order_relaxed);
+    total += std::chrono::duration_cast<std::chrono::nanoseconds>(now - since).count();
     since = now;
   };
   t = Clock::now();
@@ -241,24 +240,30 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
     // method's every-triangle test would find nothing there either).
     if (bins_.triangles[tile].empty() && resolve_in_tile) {
       fill_background(background, rect, out);
-      add_since(resolve_ns, since);
+      add_since(scratch.resolve_ns, since);
       return;
     }
     if (options.seed_method)
       run_raster_tile_every_triangle(triangles_, view.width, view.height, samples);
     else
       run_raster_tile(tile, bins_, triangles_, shading, view.width, view.height, samples);
-    add_since(raster_ns, since);
+    add_since(scratch.raster_ns, since);
     run_shade_tile(inputs, view.width, view.height, samples, scratch.linear.data());
-    add_since(shade_ns, since);
+    add_since(scratch.shade_ns, since);
     if (resolve_in_tile)
       run_resolve_tile(samples, scratch.linear.data(), ssaa, options.exposure, rect, out);
     else
       copy_tile_to_grid(samples, scratch.linear.data(), grid_, grid_linear_);
-    add_since(resolve_ns, since);
+    add_since(scratch.resolve_ns, since);
   });
   // The pass's wall time, split between its stages in proportion to the workers' time in each.
   const double pass_ms = elapsed_ms(t);
+  int64_t raster_ns = 0, shade_ns = 0, resolve_ns = 0;
+  for (const TileScratch& scratch : tile_scratch_) {
+    raster_ns += scratch.raster_ns;
+    shade_ns += scratch.shade_ns;
+    resolve_ns += scratch.resolve_ns;
+  }
   const double worker_ns = std::max<double>(1.0, double(raster_ns + shade_ns + resolve_ns));
   stats.raster_ms = pass_ms * double(raster_ns) / worker_ns;
   stats.shade_ms = pass_ms * double(shade_ns) / worker_ns;

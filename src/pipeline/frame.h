@@ -19,11 +19,13 @@ class FrameRenderer {
   std::vector<TriangleSetup> triangles_;
   std::vector<TriangleAttributes> attributes_;
   TileBins bins_;
-  // Per worker, the tile it is drawing: samples and shaded colours (kTilePixels each).
-  struct TileScratch {
+  // Per worker, the tile it is drawing: samples and shaded colours (kTilePixels each), and its
+  // time in each stage of the tile pass. A cache line of its own: written only by its worker.
+  struct alignas(64) TileScratch {
     std::vector<uint32_t> ids;
     std::vector<float> depth;
     std::vector<glm::vec3> linear;
+    int64_t raster_ns = 0, shade_ns = 0, resolve_ns = 0;
   };
   std::vector<TileScratch> tile_scratch_;
   // The whole sample grid, only for an ssaa that does not divide kTileSize.
