@@ -48,17 +48,14 @@ SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTria
                       std::vector<TriangleAttributes>& attributes) {
   constexpr uint32_t kChunk = 8192;
   const int count = int((triangles.size() + kChunk - 1) / kChunk);
-  if (int(chunks.pieces.size()) < count) {
-    chunks.pieces.resize(count);
-    chunks.attribute_pieces.resize(count);
-  }
-  chunks.counts.assign(count, SetupCounts{});
+  if (int(chunks.chunks.size()) < count) chunks.chunks.resize(count);
   const SetupParams params = setup_params(view);
   parallel_for(count, threads, [&](int c) {
     uint32_t begin = uint32_t(c) * kChunk;
     uint32_t end = uint32_t(std::min<size_t>(triangles.size(), size_t(begin) + kChunk));
-    chunks.counts[c] = setup_range(vertices, triangles, params, begin, end, chunks.pieces[c],
-                                   chunks.attribute_pieces[c]);
+    SetupChunks::Chunk& chunk = chunks.chunks[c];
+    chunk.counts =
+        setup_range(vertices, triangles, params, begin, end, chunk.pieces, chunk.attributes);
   });
   // Joined in chunk order, the pieces keep submission order: ids are the same for any thread
   // count.
@@ -66,15 +63,15 @@ SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTria
   std::vector<size_t>& offset = chunks.offsets;
   offset.assign(count + 1, 0);
   for (int c = 0; c < count; ++c) {
-    total.after_cull += chunks.counts[c].after_cull;
-    offset[c + 1] = offset[c] + chunks.pieces[c].size();
+    total.after_cull += chunks.chunks[c].counts.after_cull;
+    offset[c + 1] = offset[c] + chunks.chunks[c].pieces.size();
   }
   out.resize(offset[count]);
   attributes.resize(offset[count]);
   parallel_for(count, threads, [&](int c) {
-    std::copy(chunks.pieces[c].begin(), chunks.pieces[c].end(), out.begin() + offset[c]);
-    std::copy(chunks.attribute_pieces[c].begin(), chunks.attribute_pieces[c].end(),
-              attributes.begin() + offset[c]);
+    const SetupChunks::Chunk& chunk = chunks.chunks[c];
+    std::copy(chunk.pieces.begin(), chunk.pieces.end(), out.begin() + offset[c]);
+    std::copy(chunk.attributes.begin(), chunk.attributes.end(), attributes.begin() + offset[c]);
   });
   total.after_clip = out.size();
   return total;

@@ -44,9 +44,15 @@ void run_vertex(const SceneData& scene, const FrameView& view, int threads, Vert
 // interpolation equations. Chunks of triangles are set up on `threads` threads into `chunks`
 // (scratch kept between frames) and joined in submission order.
 struct SetupChunks {
-  std::vector<std::vector<TriangleSetup>> pieces;
-  std::vector<std::vector<TriangleAttributes>> attribute_pieces;
-  std::vector<SetupCounts> counts;
+  // One chunk's output. A cache line of its own: the vectors' headers change with every piece
+  // appended, and two workers appending to neighbouring chunks would otherwise pass the line
+  // between their cores piece after piece (measured: the setup did not scale at all).
+  struct alignas(64) Chunk {
+    std::vector<TriangleSetup> pieces;
+    std::vector<TriangleAttributes> attributes;
+    SetupCounts counts;
+  };
+  std::vector<Chunk> chunks;
   std::vector<size_t> offsets;
 };
 SetupParams setup_params(const FrameView& view);
