@@ -236,9 +236,9 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
                          std::min(samples.x0 + kTileSize, view.width) / ssaa,
                          std::min(samples.y0 + kTileSize, view.height) / ssaa};
     Clock::time_point since = Clock::now();
-    // Binning is conservative, so a tile with an empty bin holds only background (the seed
-    // method's every-triangle test would find nothing there either).
-    if (bins_.triangles[tile].empty() && resolve_in_tile) {
+    // Binning is conservative, so a tile with an empty bin holds only background. The seed
+    // method, the baseline that knows no bins, tests every pixel of every tile all the same.
+    if (bins_.triangles[tile].empty() && resolve_in_tile && !options.seed_method) {
       fill_background(background, rect, out);
       add_since(scratch.resolve_ns, since);
       return;
