@@ -18,9 +18,11 @@ namespace facet {
 struct PixelBarycentrics {
   glm::vec3 b, db_dx, db_dy;
 };
+// `derivatives` false leaves db_dx and db_dy zero: only texture LOD (trilinear, anisotropic)
+// reads them, and they are a third of the work.
 FACET_HD inline PixelBarycentrics interpolate_pixel(const TriangleSetup& t,
                                                     const TriangleAttributes& attributes, int x,
-                                                    int y) {
+                                                    int y, bool derivatives = true) {
   // One division per pixel for the area and one for the sum; the rest are products.
   const double inv_area2 = 1.0 / double(attributes.area2);
   const float* inv_w = attributes.inv_w;
@@ -36,23 +38,30 @@ FACET_HD inline PixelBarycentrics interpolate_pixel(const TriangleSetup& t,
   }
   const double inv_sum = 1.0 / sum;
   // Interpolate b/w and 1/w linearly in screen space; their ratio is perspective-correct.
-  glm::dvec3 num(0.0), num_dx(0.0), num_dy(0.0);
-  double den = 0, den_dx = 0, den_dy = 0;
+  glm::dvec3 num(0.0), bw[3];
+  double den = 0;
   for (int k = 0; k < 3; ++k) {
     double l = lambda[k] * inv_sum;
+    bw[k] = glm::dvec3(attributes.source_bary[k]) * double(inv_w[k]);
+    num += l * bw[k];
+    den += l * inv_w[k];
+  }
+  const double inv_den = 1.0 / den;
+  PixelBarycentrics out;
+  out.b = glm::vec3(num * inv_den);
+  out.db_dx = out.db_dy = glm::vec3(0.0f);
+  if (!derivatives) return out;
+  glm::dvec3 num_dx(0.0), num_dy(0.0);
+  double den_dx = 0, den_dy = 0;
+  for (int k = 0; k < 3; ++k) {
     double dl_dx = double(t.a[k]) * kSubpixelScale * inv_area2;
     double dl_dy = double(t.b[k]) * kSubpixelScale * inv_area2;
-    glm::dvec3 bw = glm::dvec3(attributes.source_bary[k]) * double(inv_w[k]);
-    num += l * bw;
-    num_dx += dl_dx * bw;
-    num_dy += dl_dy * bw;
-    den += l * inv_w[k];
+    num_dx += dl_dx * bw[k];
+    num_dy += dl_dy * bw[k];
     den_dx += dl_dx * inv_w[k];
     den_dy += dl_dy * inv_w[k];
   }
-  const double inv_den = 1.0 / den, inv_den2 = inv_den * inv_den;
-  PixelBarycentrics out;
-  out.b = glm::vec3(num * inv_den);
+  const double inv_den2 = inv_den * inv_den;
   // Quotient rule: d(n/d) = (n'·d - n·d') / d².
   out.db_dx = glm::vec3((num_dx * den - num * den_dx) * inv_den2);
   out.db_dy = glm::vec3((num_dy * den - num * den_dy) * inv_den2);

@@ -77,12 +77,16 @@ BackgroundPixel resolve_background(glm::vec3 background, int ssaa, int samples, 
 }
 
 void fill_background(const BackgroundPixel& pixel, const PixelRect& rect, Framebuffer& out) {
+  // One row of the rectangle (at most a tile wide) built once, then copied row by row.
+  uint8_t row_rgba8[kTileSize * 4];
+  const int width = std::min(rect.x1 - rect.x0, kTileSize);
+  for (int x = 0; x < width; ++x) std::memcpy(&row_rgba8[x * 4], pixel.rgba8, 4);
   for (int y = rect.y0; y < rect.y1; ++y) {
     const size_t row = size_t(y) * out.width;
-    for (int x = rect.x0; x < rect.x1; ++x) std::memcpy(&out.rgba8[(row + x) * 4], pixel.rgba8, 4);
-    std::fill_n(&out.depth[row + rect.x0], rect.x1 - rect.x0, pixel.depth);
+    std::memcpy(&out.rgba8[(row + rect.x0) * 4], row_rgba8, size_t(width) * 4);
+    std::fill_n(&out.depth[row + rect.x0], width, pixel.depth);
     if (!out.linear.empty())
-      for (int x = rect.x0; x < rect.x1; ++x)
+      for (int x = rect.x0; x < rect.x0 + width; ++x)
         std::memcpy(&out.linear[(row + x) * 3], pixel.linear, sizeof pixel.linear);
   }
 }

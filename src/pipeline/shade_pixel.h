@@ -35,10 +35,12 @@ FACET_HD inline bool alpha_passes(const ShadingData& d, uint32_t id, const Trian
                                   int y) {
   const TriangleAttributes& attributes = d.attributes[id];
   const SourceTriangle& source = d.sources[attributes.source];
-  const PixelBarycentrics pb = interpolate_pixel(t, attributes, x, y);
+  const bool lod = filter_uses_lod(d.filter);
+  const PixelBarycentrics pb = interpolate_pixel(t, attributes, x, y, lod);
   const glm::vec2 uv = interpolate_vertex(d.uv, source, pb.b);
-  return material_alpha(d.materials[source.material], d.textures, uv, uv_gradient(d.uv, source, pb),
-                        d.filter, d.anisotropy) >= 0.5f;
+  const UvGradient gradient = lod ? uv_gradient(d.uv, source, pb) : UvGradient{};
+  return material_alpha(d.materials[source.material], d.textures, uv, gradient, d.filter,
+                        d.anisotropy) >= 0.5f;
 }
 
 // The linear radiance of triangle `id` seen at the centre of pixel (x, y); V_i from visibility.
@@ -47,11 +49,12 @@ FACET_HD glm::vec3 shade_triangle_at(const ShadingData& d, const TriangleSetup& 
                                      int x, int y, Visibility&& visibility) {
   const TriangleAttributes& attributes = d.attributes[id];
   const SourceTriangle& source = d.sources[attributes.source];
-  const PixelBarycentrics pb = interpolate_pixel(t, attributes, x, y);
+  const bool lod = filter_uses_lod(d.filter);
+  const PixelBarycentrics pb = interpolate_pixel(t, attributes, x, y, lod);
   const glm::vec3 position = interpolate_vertex(d.world, source, pb.b);
   const glm::vec3 normal = interpolate_vertex(d.normal, source, pb.b);
   const glm::vec2 uv = interpolate_vertex(d.uv, source, pb.b);
-  const UvGradient gradient = uv_gradient(d.uv, source, pb);
+  const UvGradient gradient = lod ? uv_gradient(d.uv, source, pb) : UvGradient{};
 
   const Material& material = d.materials[source.material];
   SurfaceSample surface =

@@ -138,7 +138,8 @@ void run_resolve_tile(const TileSamples& tile, const glm::vec3* linear, int ssaa
 void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& visibility, int ssaa,
                  float exposure, const PixelRect& rect, Framebuffer& out);
 // What the resolve writes for an output pixel all of whose samples are background, and the
-// fill of a rectangle with it: the resolve of a tile no triangle touches, without its samples.
+// fill of a rectangle (at most kTileSize wide) with it: the resolve of a tile no triangle
+// touches, without its samples.
 struct BackgroundPixel {
   uint8_t rgba8[4];
   float depth;

@@ -129,6 +129,11 @@ FACET_HD inline AnisotropicFootprint anisotropic_footprint(const TextureView& te
   return f;
 }
 
+// Whether `filter` reads the UV gradient (the level of detail); nearest and bilinear do not.
+FACET_HD inline bool filter_uses_lod(TextureFilter filter) {
+  return filter == TextureFilter::kTrilinear || filter == TextureFilter::kAnisotropic;
+}
+
 FACET_HD inline glm::vec4 sample_texture(const TextureView& texture, glm::vec2 uv,
                                          const UvGradient& gradient, TextureFilter filter,
                                          int max_anisotropy) {
