@@ -1,8 +1,8 @@
 // Fork-join over an index range: work(i) for every i in [0, count), taken one at a time from a
 // shared atomic counter by `threads` threads (the caller is one of them). work(i, worker) is
 // also told which of the threads runs it (0..threads-1; the caller is 0), for scratch memory
-// of its own. Each index is one
-// independent unit (a tile, a row band), so results never depend on which thread ran it.
+// of its own. Each index is one independent unit (a tile, a row band), so results never depend
+// on which thread ran it.
 //
 // The threads are a fixed pool (SPEC §6), started on first use and grown to the largest count
 // asked for, so a frame's many stages start no threads and allocate nothing. A job takes the

@@ -229,9 +229,8 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
   parallel_for(tiles, stats.threads, [&](int index, int worker) {
     const int tile = tile_order_[index];
     TileScratch& scratch = tile_scratch_[worker];
-    const TileSamples samples{(tile % bins_.tiles_x) * kTileSize,
-                              (tile / bins_.tiles_x) * kTileSize, view.samples, scratch.ids.data(),
-                              scratch.depth.data()};
+    const TileSamples samples =
+        tile_samples(tile, bins_.tiles_x, view.samples, scratch.ids.data(), scratch.depth.data());
     const PixelRect rect{samples.x0 / ssaa, samples.y0 / ssaa,
                          std::min(samples.x0 + kTileSize, view.width) / ssaa,
                          std::min(samples.y0 + kTileSize, view.height) / ssaa};

@@ -120,6 +120,12 @@ struct TileSamples {
 };
 constexpr size_t kTilePixels = size_t(kTileSize) * kTileSize;
 
+// The samples of tile `tile` (row-major, tiles_x tiles a row) stored at ids and depth.
+FACET_HD inline TileSamples tile_samples(int tile, int tiles_x, int samples, uint32_t* ids,
+                                         float* depth) {
+  return {(tile % tiles_x) * kTileSize, (tile / tiles_x) * kTileSize, samples, ids, depth};
+}
+
 // The whole sample grid's depth, for the resolve of an ssaa that does not divide kTileSize
 // (its output pixels straddle tiles), and for tests.
 struct VisibilityBuffer {

@@ -1,5 +1,6 @@
-// Resolve stage: linear colour per sample-grid pixel → the output Framebuffer, row band by row
-// band, by resolve_pixel (pipeline/resolve_pixel.h).
+// Resolve stage: linear colour per sample-grid pixel → the output Framebuffer, by
+// resolve_pixel (pipeline/resolve_pixel.h): one tile's output pixels from that tile's samples,
+// or any rectangle from the whole grid's, and the background of a tile nothing touches.
 #include <algorithm>
 #include <cmath>
 #include <cstring>

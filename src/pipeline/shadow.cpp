@@ -54,9 +54,9 @@ void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int t
       }
       parallel_for(int(work.drawn_tiles.size()), threads, [&](int i) {
         const int tile = work.drawn_tiles[i];
-        const TileSamples out{(tile % face.tiles_x) * kTileSize, (tile / face.tiles_x) * kTileSize,
-                              1, nullptr, &face.depth[size_t(tile) * kTilePixels]};
-        run_raster_tile(tile, work.bins, work.triangles, alpha, size, size, out);
+        run_raster_tile(
+            tile, work.bins, work.triangles, alpha, size, size,
+            tile_samples(tile, face.tiles_x, 1, nullptr, &face.depth[size_t(tile) * kTilePixels]));
       });
     }
   }

@@ -69,13 +69,12 @@ void expect_same_visibility(int samples, unsigned seed) {
   std::vector<uint32_t> cpu_ids(size_t(tiles) * kTilePixels * samples);
   std::vector<float> cpu_depth(cpu_ids.size());
   const ShadingData no_alpha{};  // no triangle is alpha-tested
-  auto tile_samples = [&](int tile) {
+  auto cpu_tile = [&](int tile) {
     const size_t at = size_t(tile) * kTilePixels * samples;
-    return TileSamples{(tile % bins.tiles_x) * kTileSize, (tile / bins.tiles_x) * kTileSize,
-                       samples, &cpu_ids[at], &cpu_depth[at]};
+    return facet::tile_samples(tile, bins.tiles_x, samples, &cpu_ids[at], &cpu_depth[at]);
   };
   for (int tile = 0; tile < tiles; ++tile)
-    run_raster_tile(tile, bins, setups, no_alpha, kSize, kSize, tile_samples(tile));
+    run_raster_tile(tile, bins, setups, no_alpha, kSize, kSize, cpu_tile(tile));
 
   const SamplePattern pattern = sample_pattern(samples);
   size_t covered = 0;
@@ -85,7 +84,7 @@ void expect_same_visibility(int samples, unsigned seed) {
       float depth[8];
       uint32_t ids[8];
       device_pixel(setups, bins.triangles[tile], pattern, x, y, depth, ids);
-      const TileSamples cpu = tile_samples(tile);
+      const TileSamples cpu = cpu_tile(tile);
       for (int s = 0; s < samples; ++s) {
         const size_t i = cpu.pixel(x, y) * samples + s;
         ASSERT_EQ(ids[s], cpu.ids[i]) << "pixel " << x << "," << y << " sample " << s;
