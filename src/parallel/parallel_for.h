@@ -6,14 +6,20 @@
 //
 // The threads are a fixed pool (SPEC §6), started on first use and grown to the largest count
 // asked for, so a frame's many stages start no threads and allocate nothing. A job takes the
-// pool's mutex only to post itself and to learn that its helpers finished; items are claimed
-// with one atomic increment each. A parallel_for issued while another is running (from a second
-// render thread, or from inside a work item) runs on its caller alone: the same results, no
-// deadlock.
+// pool's mutex only to post itself; items are claimed with one atomic increment each. A
+// parallel_for issued while another is running (from a second render thread, or from inside a
+// work item) runs on its caller alone: the same results, no deadlock.
+//
+// A frame is some thirty short jobs (each shadow face is four), microseconds apart. Waking a
+// thread blocked on a condition variable costs tens of microseconds on a virtual machine, more
+// than many of these jobs take, so a worker that finishes spins for kSpin before it sleeps, and
+// the caller spins the same while its helpers finish: between the jobs of one frame nobody
+// sleeps, and an idle pool (between frames of a viewer, after a render) sleeps after kSpin.
 #pragma once
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <mutex>
 #include <thread>
@@ -21,6 +27,10 @@
 #include <vector>
 
 #include "core/float_mode.h"
+
+#if defined(__x86_64__) || defined(_M_X64) || defined(__i386__)
+#include <immintrin.h>
+#endif
 
 namespace facet {
 
@@ -48,6 +58,7 @@ class WorkerPool {
     }
     std::atomic<int> next{0};
     Job job{&invoke<Work>, &work, &next, count, helpers};
+    bool sleeping;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       // A new worker starts from the generation before this job's, so it takes this job too.
@@ -55,13 +66,17 @@ class WorkerPool {
         workers_.emplace_back(
             [this, index = int(workers_.size()), seen = generation_] { serve(index, seen); });
       job_ = job;
-      remaining_ = helpers;
-      ++generation_;
+      remaining_.store(helpers, std::memory_order_relaxed);
+      posted_.store(++generation_, std::memory_order_release);
+      sleeping = sleepers_ > 0;
     }
-    wake_.notify_all();
+    if (sleeping) wake_.notify_all();
     job.execute(0);
+    if (spin_until([&] { return remaining_.load(std::memory_order_acquire) == 0; })) return;
     std::unique_lock<std::mutex> lock(mutex_);
-    finished_.wait(lock, [&] { return remaining_ == 0; });
+    caller_waiting_ = true;
+    finished_.wait(lock, [&] { return remaining_.load(std::memory_order_acquire) == 0; });
+    caller_waiting_ = false;
   }
 
  private:
@@ -84,29 +99,55 @@ class WorkerPool {
       (*static_cast<const Work*>(work))(index);
   }
 
+  // How long a thread with nothing to do polls before it blocks.
+  static constexpr std::chrono::microseconds kSpin{200};
+
+  // Polls `done` for up to kSpin; whether it became true.
+  template <typename Done>
+  static bool spin_until(const Done& done) {
+    const auto deadline = std::chrono::steady_clock::now() + kSpin;
+    for (;;) {
+      for (int i = 0; i < 16; ++i) {
+        if (done()) return true;
+#if defined(__x86_64__) || defined(_M_X64) || defined(__i386__)
+        _mm_pause();
+#endif
+      }
+      if (std::chrono::steady_clock::now() > deadline) return false;
+    }
+  }
+
   void serve(int index, uint64_t seen) {
     set_denormals_are_zero();  // the frame's mode (core/float_mode.h): these threads only render
-    std::unique_lock<std::mutex> lock(mutex_);
     for (;;) {
+      spin_until([&] { return posted_.load(std::memory_order_acquire) != seen; });
+      std::unique_lock<std::mutex> lock(mutex_);
+      ++sleepers_;
       wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
+      --sleepers_;
       if (stop_) return;
       seen = generation_;
       if (index >= job_.helpers) continue;  // not asked this time
       const Job job = job_;
       lock.unlock();
       job.execute(index + 1);
-      lock.lock();
-      if (--remaining_ == 0) finished_.notify_one();
+      if (remaining_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+        std::lock_guard<std::mutex> finish(mutex_);
+        if (caller_waiting_) finished_.notify_one();
+      }
     }
   }
 
   std::mutex submit_;  // held by the job in flight
-  std::mutex mutex_;   // guards everything below
+  std::mutex mutex_;   // guards everything below but the atomics
   std::condition_variable wake_, finished_;
   std::vector<std::thread> workers_;
   Job job_;
   uint64_t generation_ = 0;
-  int remaining_ = 0;
+  std::atomic<uint64_t> posted_{0};  // generation_, for the workers' polling
+  std::atomic<int> remaining_{0};    // helpers still executing the job in flight
+  int sleepers_ = 0;                 // workers blocked on wake_
+  bool caller_waiting_ = false;      // the job's caller is blocked on finished_
   bool stop_ = false;
 };
 

@@ -46,7 +46,7 @@ SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTria
                       const FrameView& view, int threads, SetupChunks& chunks,
                       std::vector<TriangleSetup>& out,
                       std::vector<TriangleAttributes>& attributes) {
-  constexpr uint32_t kChunk = 8192;
+  constexpr uint32_t kChunk = 1024;
   const int count = int((triangles.size() + kChunk - 1) / kChunk);
   if (int(chunks.chunks.size()) < count) chunks.chunks.resize(count);
   const SetupParams params = setup_params(view);
