@@ -11,16 +11,23 @@ namespace facet {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// Depth of lane block starting at j: the scalar expression, lane-wise. Mul then Add, never a
-// fused multiply-add, so the rounding is the scalar path's.
-template <class DF, class DI>
-HWY_INLINE hn::Vec<DF> span_depth(DF df, DI di, float z_row, float dz_dx, int32_t first_offset,
-                                  float depth_offset, int j) {
-  const auto offsets =
-      hn::Add(hn::Set(di, first_offset + 256 * j), hn::ShiftLeft<8>(hn::Iota(di, 0)));
-  const auto z =
-      hn::Add(hn::Set(df, z_row), hn::Mul(hn::Set(df, dz_dx), hn::ConvertTo(df, offsets)));
-  return hn::Add(z, hn::Set(df, depth_offset));
+// dz_dx · float(first_offset + 256·j) for the block's 8 columns: the same in every row.
+template <class DF>
+HWY_INLINE void column_slopes(DF df, const DepthBlock& b, float* HWY_RESTRICT slopes) {
+  const hn::RebindToSigned<DF> di;
+  for (int j = 0; j < 8; j += int(hn::Lanes(df))) {
+    const auto offsets =
+        hn::Add(hn::Set(di, b.first_offset + 256 * j), hn::ShiftLeft<8>(hn::Iota(di, 0)));
+    hn::Store(hn::Mul(hn::Set(df, b.dz_dx), hn::ConvertTo(df, offsets)), df, slopes + j);
+  }
+}
+
+// Depth of row r's lane block starting at column j: the scalar expression, lane-wise, Mul then
+// Add, never a fused multiply-add, so the rounding is the scalar path's.
+template <class DF>
+HWY_INLINE hn::Vec<DF> block_depth(DF df, const DepthBlock& b, const float* slopes, int r, int j) {
+  return hn::Add(hn::Add(hn::Set(df, b.z_row[r]), hn::Load(df, slopes + j)),
+                 hn::Set(df, b.depth_offset));
 }
 
 // Lanes whose bit is set in `covered`, for the lane block starting at pixel j.
@@ -34,33 +41,74 @@ HWY_INLINE hn::Mask<DF> covered_lanes(DF df, uint32_t covered, int j) {
 // At most 8 lanes: a block row is 8 pixels (raster.h kRasterBlock), all in the tile's row, so
 // whole lane blocks are read and written back, unchanged where not covered or not nearer.
 using BlockRow = hn::CappedTag<float, 8>;
+using EdgeRow = hn::CappedTag<int64_t, 8>;
 
-void DepthTestSpan(float z_row, float dz_dx, int32_t first_offset, float depth_offset,
-                   uint32_t covered, float* HWY_RESTRICT depths, uint32_t* HWY_RESTRICT ids,
-                   uint32_t id) {
-  const BlockRow df;
-  const hn::RebindToSigned<decltype(df)> di;
-  const hn::RebindToUnsigned<decltype(df)> du;
-  for (int j = 0; j < 8; j += int(hn::Lanes(df))) {
-    const auto z = span_depth(df, di, z_row, dz_dx, first_offset, depth_offset, j);
-    const auto d = hn::LoadU(df, depths + j);
-    const auto nearer = hn::And(covered_lanes(df, covered, j), hn::Lt(z, d));
-    hn::StoreU(hn::IfThenElse(nearer, z, d), df, depths + j);
-    const auto old_ids = hn::LoadU(du, ids + j);
-    hn::StoreU(hn::IfThenElse(hn::RebindMask(du, nearer), hn::Set(du, id), old_ids), du, ids + j);
+// Visits each row of the block with its covered columns (bit j: pixel j), skipping rows with
+// none: the block's columns, less those where some edge value is negative — the sign bit of
+// the three values ORed, as in the scalar walk.
+template <typename Row>
+HWY_INLINE void for_each_covered_row(const DepthBlock& b, Row&& row) {
+  const EdgeRow d64;
+  constexpr int kLanes = 8;
+  alignas(64) int64_t ramp[3][kLanes];
+  if (!b.inside)
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < kLanes; ++j) ramp[k][j] = b.step_x[k] * j;
+  for (int r = 0; r < b.rows; ++r) {
+    uint32_t covered = b.columns;
+    if (!b.inside) {
+      const auto e0 = hn::Set(d64, b.edge[0] + b.step_y[0] * r);
+      const auto e1 = hn::Set(d64, b.edge[1] + b.step_y[1] * r);
+      const auto e2 = hn::Set(d64, b.edge[2] + b.step_y[2] * r);
+      uint32_t outside = 0;
+      for (int j = 0; j < kLanes; j += int(hn::Lanes(d64))) {
+        const auto any = hn::Or(hn::Or(hn::Add(e0, hn::Load(d64, ramp[0] + j)),
+                                       hn::Add(e1, hn::Load(d64, ramp[1] + j))),
+                                hn::Add(e2, hn::Load(d64, ramp[2] + j)));
+        uint8_t bits[8] = {};
+        hn::StoreMaskBits(d64, hn::Lt(any, hn::Zero(d64)), bits);
+        outside |= uint32_t(bits[0]) << j;
+      }
+      covered &= ~outside;
+    }
+    if (covered) row(r, covered);
   }
 }
 
-void DepthMinSpan(float z_row, float dz_dx, int32_t first_offset, float depth_offset,
-                  uint32_t covered, float* HWY_RESTRICT depths) {
+void DepthTestBlock(const DepthBlock& b, float* HWY_RESTRICT depths, uint32_t* HWY_RESTRICT ids,
+                    size_t stride, uint32_t id) {
   const BlockRow df;
-  const hn::RebindToSigned<decltype(df)> di;
-  for (int j = 0; j < 8; j += int(hn::Lanes(df))) {
-    const auto z = span_depth(df, di, z_row, dz_dx, first_offset, depth_offset, j);
-    const auto d = hn::LoadU(df, depths + j);
-    const auto nearer = hn::And(covered_lanes(df, covered, j), hn::Lt(z, d));
-    hn::StoreU(hn::IfThenElse(nearer, z, d), df, depths + j);
-  }
+  const hn::RebindToUnsigned<decltype(df)> du;
+  alignas(64) float slopes[8];
+  column_slopes(df, b, slopes);
+  for_each_covered_row(b, [&](int r, uint32_t covered) {
+    float* row_depths = depths + r * stride;
+    uint32_t* row_ids = ids + r * stride;
+    for (int j = 0; j < 8; j += int(hn::Lanes(df))) {
+      const auto z = block_depth(df, b, slopes, r, j);
+      const auto d = hn::LoadU(df, row_depths + j);
+      const auto nearer = hn::And(covered_lanes(df, covered, j), hn::Lt(z, d));
+      hn::StoreU(hn::IfThenElse(nearer, z, d), df, row_depths + j);
+      const auto old_ids = hn::LoadU(du, row_ids + j);
+      hn::StoreU(hn::IfThenElse(hn::RebindMask(du, nearer), hn::Set(du, id), old_ids), du,
+                 row_ids + j);
+    }
+  });
+}
+
+void DepthMinBlock(const DepthBlock& b, float* HWY_RESTRICT depths, size_t stride) {
+  const BlockRow df;
+  alignas(64) float slopes[8];
+  column_slopes(df, b, slopes);
+  for_each_covered_row(b, [&](int r, uint32_t covered) {
+    float* row_depths = depths + r * stride;
+    for (int j = 0; j < 8; j += int(hn::Lanes(df))) {
+      const auto z = block_depth(df, b, slopes, r, j);
+      const auto d = hn::LoadU(df, row_depths + j);
+      const auto nearer = hn::And(covered_lanes(df, covered, j), hn::Lt(z, d));
+      hn::StoreU(hn::IfThenElse(nearer, z, d), df, row_depths + j);
+    }
+  });
 }
 
 const char* TargetName() {
@@ -76,19 +124,17 @@ HWY_AFTER_NAMESPACE();
 
 namespace facet {
 
-HWY_EXPORT(DepthTestSpan);
-HWY_EXPORT(DepthMinSpan);
+HWY_EXPORT(DepthTestBlock);
+HWY_EXPORT(DepthMinBlock);
 HWY_EXPORT(TargetName);
 
-void depth_test_span(float z_row, float dz_dx, int32_t first_offset, float depth_offset,
-                     uint32_t covered, float* depths, uint32_t* ids, uint32_t id) {
-  HWY_DYNAMIC_DISPATCH(DepthTestSpan)
-  (z_row, dz_dx, first_offset, depth_offset, covered, depths, ids, id);
+void depth_test_block(const DepthBlock& block, float* depths, uint32_t* ids, size_t stride,
+                      uint32_t id) {
+  HWY_DYNAMIC_DISPATCH(DepthTestBlock)(block, depths, ids, stride, id);
 }
 
-void depth_min_span(float z_row, float dz_dx, int32_t first_offset, float depth_offset,
-                    uint32_t covered, float* depths) {
-  HWY_DYNAMIC_DISPATCH(DepthMinSpan)(z_row, dz_dx, first_offset, depth_offset, covered, depths);
+void depth_min_block(const DepthBlock& block, float* depths, size_t stride) {
+  HWY_DYNAMIC_DISPATCH(DepthMinBlock)(block, depths, stride);
 }
 
 const char* simd_target_name() {

@@ -51,10 +51,8 @@ void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleS
             size_t i = out.pixel(x, y) * samples + s;
             if (z < depths[i]) depths[i] = z;
           },
-          [&](int x_block, int y, float z_row, int32_t first_offset, float offset,
-              uint32_t covered) {
-            depth_min_span(z_row, triangles[id].dz_dx, first_offset, offset, covered,
-                           depths + out.pixel(x_block, y));
+          [&](int x_block, int y, const DepthBlock& block) {
+            depth_min_block(block, depths + out.pixel(x_block, y), kTileSize);
           });
     return;
   }
@@ -68,10 +66,9 @@ void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleS
             ids[i] = id;
           }
         },
-        [&](int x_block, int y, float z_row, int32_t first_offset, float offset, uint32_t covered) {
-          size_t i = out.pixel(x_block, y);
-          depth_test_span(z_row, triangles[id].dz_dx, first_offset, offset, covered, depths + i,
-                          ids + i, id);
+        [&](int x_block, int y, const DepthBlock& block) {
+          const size_t i = out.pixel(x_block, y);
+          depth_test_block(block, depths + i, ids + i, kTileSize, id);
         });
   }
 }

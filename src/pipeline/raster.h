@@ -7,6 +7,7 @@
 #include <type_traits>
 
 #include "core/hd.h"
+#include "pipeline/depth_span.h"
 #include "pipeline/frame_data.h"
 
 namespace facet {
@@ -19,12 +20,10 @@ constexpr int kRasterBlock = 8;
 // triangles, evaluated at the pixel centre like the shading — and if it passes calls
 // visit(x, y, sample, depth) for each covered sample.
 //
-// With one sample per pixel, the rows of a block may instead go to
-// span(x_block, y, z_row, first_offset, depth_offset, covered): the covered pixels (bit j of
-// `covered`: pixel x_block + j; x_block is 8-aligned) of the block's row y, where pixel x has
-// depth (z_row + dz_dx · float(first_offset + 256·(x − x_block))) + depth_offset — exactly what
-// visit() would have been given — so that they can be tested with SIMD (depth_span.h).
-// NoSpan: never.
+// With one sample per pixel, each block may instead go whole to span(x_block, y, block): the
+// block's edge values and depths from its first row y and 8-aligned column x_block, whose
+// coverage and depths are exactly what visit() would have been given (depth_span.h), so that
+// they can be tested with SIMD. NoSpan: never.
 struct NoSpan {};
 
 // The exact maths of coverage and depth, shared with the CUDA raster (core/hd.h), which evaluates
@@ -121,29 +120,30 @@ FACET_HD inline void rasterize_triangle(const TriangleSetup& t, int x0, int y0, 
         inside = inside && e_block[k] + block_fall[k] >= 0;
       }
       if (outside) continue;
+      if constexpr (kSpans) {
+        if (samples == 1) {
+          const int x_block = bx & ~(kRasterBlock - 1);
+          DepthBlock block;
+          for (int k = 0; k < 3; ++k) {
+            block.edge[k] = e_block[k] + sample_offset[0][k] - step_x[k] * (bx - x_block);
+            block.step_x[k] = step_x[k];
+            block.step_y[k] = step_y[k];
+          }
+          block.columns = ((2u << (bx1 - x_block)) - 1) & ~((1u << (bx - x_block)) - 1);
+          block.rows = by1 - by + 1;
+          block.inside = inside;
+          for (int r = 0; r < block.rows; ++r) block.z_row[r] = depth_row(t, by + r);
+          block.dz_dx = t.dz_dx;
+          block.depth_offset = depth_offset[0];
+          block.first_offset = int32_t(cx - x_ref + int64_t(x_block - x0) * kSubpixelScale);
+          span(x_block, by, block);
+          continue;
+        }
+      }
       for (int y = by; y <= by1; ++y) {
         int64_t e0 = e_block[0] + step_y[0] * (y - by), e1 = e_block[1] + step_y[1] * (y - by),
                 e2 = e_block[2] + step_y[2] * (y - by);
         const float z_row = depth_row(t, y);
-        if constexpr (kSpans) {
-          if (samples == 1) {
-            // The row's coverage as a bit mask, branch-free; the depth test then runs on SIMD
-            // lanes whichever pixels the edge left in.
-            const int x_block = bx & ~(kRasterBlock - 1);
-            uint32_t covered = 0;
-            for (int x = bx; x <= bx1; ++x) {
-              const int64_t i = x - bx;
-              const int64_t any_negative = (e0 + sample_offset[0][0] + step_x[0] * i) |
-                                           (e1 + sample_offset[0][1] + step_x[1] * i) |
-                                           (e2 + sample_offset[0][2] + step_x[2] * i);
-              covered |= uint32_t(inside || any_negative >= 0) << (x - x_block);
-            }
-            if (covered)
-              span(x_block, y, z_row, int32_t(cx - x_ref + int64_t(x_block - x0) * kSubpixelScale),
-                   depth_offset[0], covered);
-            continue;
-          }
-        }
         for (int x = bx; x <= bx1; ++x) {
           unsigned mask = all_samples;
           if (!inside) {

@@ -39,9 +39,13 @@ void run_shade_tile(const ShadeInputs& in, int width, int height, const TileSamp
   for (int y = tile.y0; y < y1; ++y)
     for (int x = tile.x0; x < x1; ++x) {
       const size_t pixel = tile.pixel(x, y);
-      linear[pixel] =
-          shade_visible_pixel(in.data, in.triangles->data(), &tile.ids[pixel * tile.samples],
-                              tile.samples, x, y, in.background, visibility);
+      const uint32_t* ids = &tile.ids[pixel * tile.samples];
+      // Most pixels of a tile on a silhouette see nothing; one sample of nothing is exactly the
+      // background, which shade_visible_pixel would return too.
+      linear[pixel] = tile.samples == 1 && ids[0] == kNoTriangle
+                          ? in.background
+                          : shade_visible_pixel(in.data, in.triangles->data(), ids, tile.samples, x,
+                                                y, in.background, visibility);
     }
 }
 

@@ -1,5 +1,5 @@
-// The SIMD depth-span kernels against the scalar expression they must reproduce bit for bit
-// (depth_span.h), on every SIMD target compiled in and usable on this machine.
+// The SIMD block kernels against the scalar coverage and depth expressions they must reproduce
+// bit for bit (depth_span.h), on every SIMD target compiled in and usable on this machine.
 #include <gtest/gtest.h>
 #include <hwy/targets.h>
 
@@ -10,40 +10,72 @@
 namespace facet {
 namespace {
 
-TEST(DepthSpan, EveryTargetMatchesTheScalarPath) {
+TEST(DepthBlock, EveryTargetMatchesTheScalarPath) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> unit(0.0f, 1.0f);
   std::uniform_int_distribution<int> offset(-4000000, 4000000);
-  std::uniform_int_distribution<uint32_t> mask(0, 255);
+  std::uniform_int_distribution<uint32_t> mask(1, 255);
+  std::uniform_int_distribution<int> rows(1, 8);
+  // Edge steps up to 2^30 subpixels per pixel, as a clipped triangle can have (frame_data.h);
+  // edge values around zero, so that rows are cut anywhere.
+  std::uniform_int_distribution<int64_t> step(-(int64_t(1) << 30), int64_t(1) << 30);
+  std::uniform_int_distribution<int64_t> edge(-(int64_t(1) << 33), int64_t(1) << 33);
+  constexpr size_t kStride = 16;  // rows of the test's tile: a block and as much again
   std::vector<int64_t> targets = hwy::SupportedAndGeneratedTargets();
   ASSERT_FALSE(targets.empty());
   for (int64_t target : targets) {
     hwy::SetSupportedTargetsForTest(target);
-    for (int trial = 0; trial < 2000; ++trial) {
-      const float z_row = unit(rng), dz_dx = (unit(rng) - 0.5f) * 1e-5f, extra = unit(rng) * 1e-3f;
-      const int32_t first = offset(rng);
-      // One block row of 8 pixels; a quarter of the trials cover all of it.
-      const uint32_t covered = trial % 4 == 0 ? 255u : mask(rng);
-      std::vector<float> depths(8), expected_depths(8);
-      std::vector<uint32_t> ids(8, 7), expected_ids(8, 7);
-      for (int j = 0; j < 8; ++j) depths[j] = expected_depths[j] = unit(rng);
-      std::vector<float> min_depths = depths, expected_min = depths;
-      for (int j = 0; j < 8; ++j) {
-        if (!(covered & (1u << j))) continue;  // left exactly as it was
-        const float z = (z_row + dz_dx * float(first + 256 * j)) + extra;
-        if (z < expected_depths[j]) {
-          expected_depths[j] = z;
-          expected_ids[j] = 42;
-        }
-        if (z < expected_min[j]) expected_min[j] = z;
+    int covered_pixels = 0, cut_pixels = 0;  // both kinds must occur for the test to mean much
+    for (int trial = 0; trial < 4000; ++trial) {
+      DepthBlock b;
+      const int scale = trial % 3;  // steps of all sizes: small ones leave most pixels covered
+      for (int k = 0; k < 3; ++k) {
+        b.edge[k] = edge(rng) >> (10 * scale);
+        b.step_x[k] = step(rng) >> (10 * scale);
+        b.step_y[k] = step(rng) >> (10 * scale);
       }
-      depth_test_span(z_row, dz_dx, first, extra, covered, depths.data(), ids.data(), 42);
-      depth_min_span(z_row, dz_dx, first, extra, covered, min_depths.data());
+      b.columns = trial % 4 == 0 ? 255u : mask(rng);
+      b.rows = rows(rng);
+      b.inside = trial % 5 == 0;  // then every column is taken as covered
+      for (float& z : b.z_row) z = unit(rng);
+      b.dz_dx = (unit(rng) - 0.5f) * 1e-5f;
+      b.depth_offset = unit(rng) * 1e-3f;
+      b.first_offset = offset(rng);
+
+      std::vector<float> depths(8 * kStride), expected_depths(8 * kStride);
+      std::vector<uint32_t> ids(8 * kStride, 7), expected_ids(8 * kStride, 7);
+      for (size_t i = 0; i < depths.size(); ++i) depths[i] = expected_depths[i] = unit(rng);
+      std::vector<float> min_depths = depths, expected_min = depths;
+      for (int r = 0; r < b.rows; ++r) {
+        for (int j = 0; j < 8; ++j) {
+          if (!(b.columns & (1u << j))) continue;  // left exactly as it was
+          bool covered = b.inside;
+          if (!covered) {
+            covered = true;
+            for (int k = 0; k < 3; ++k)
+              covered = covered && b.edge[k] + b.step_x[k] * j + b.step_y[k] * r >= 0;
+          }
+          cut_pixels += !covered;
+          if (!covered) continue;
+          ++covered_pixels;
+          const float z = (b.z_row[r] + b.dz_dx * float(b.first_offset + 256 * j)) + b.depth_offset;
+          const size_t i = r * kStride + j;
+          if (z < expected_depths[i]) {
+            expected_depths[i] = z;
+            expected_ids[i] = 42;
+          }
+          if (z < expected_min[i]) expected_min[i] = z;
+        }
+      }
+      depth_test_block(b, depths.data(), ids.data(), kStride, 42);
+      depth_min_block(b, min_depths.data(), kStride);
       ASSERT_EQ(depths, expected_depths) << hwy::TargetName(target) << " trial " << trial;
       ASSERT_EQ(ids, expected_ids) << hwy::TargetName(target) << " trial " << trial;
       ASSERT_EQ(min_depths, expected_min) << hwy::TargetName(target) << " trial " << trial;
     }
-    std::printf("depth spans on %s: bit-identical to scalar\n", hwy::TargetName(target));
+    EXPECT_GT(covered_pixels, 10000);
+    EXPECT_GT(cut_pixels, 10000);
+    std::printf("depth blocks on %s: bit-identical to scalar\n", hwy::TargetName(target));
   }
   hwy::SetSupportedTargetsForTest(0);  // back to the real CPU
 }
