@@ -250,7 +250,8 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
     run_shade_tile(inputs, view.width, view.height, samples, scratch.linear.data());
     add_since(scratch.shade_ns, since);
     if (resolve_in_tile)
-      run_resolve_tile(samples, scratch.linear.data(), ssaa, options.exposure, rect, out);
+      run_resolve_tile(samples, scratch.linear.data(), ssaa, options.exposure, background, rect,
+                       out);
     else
       copy_tile_to_grid(samples, scratch.linear.data(), grid_, grid_linear_);
     add_since(scratch.resolve_ns, since);

@@ -44,14 +44,39 @@ void resolve_rect(const ResolveTarget& target, const PixelRect& rect) {
     for (int x = rect.x0; x < rect.x1; ++x) resolve_pixel(target, x, y);
 }
 
+void put_background(const BackgroundPixel& pixel, size_t o, Framebuffer& out) {
+  std::memcpy(&out.rgba8[o * 4], pixel.rgba8, 4);
+  out.depth[o] = pixel.depth;
+  if (!out.linear.empty()) std::memcpy(&out.linear[o * 3], pixel.linear, sizeof pixel.linear);
+}
+
 }  // namespace
 
 void run_resolve_tile(const TileSamples& tile, const glm::vec3* linear, int ssaa, float exposure,
-                      const PixelRect& rect, Framebuffer& out) {
-  resolve_rect({linear, tile.depth, kTileSize, tile.samples, ssaa, out.width, exposure,
-                &srgb_tables(), out.rgba8.data(), out.depth.data(),
-                out.linear.empty() ? nullptr : out.linear.data(), tile.x0, tile.y0},
-               rect);
+                      const BackgroundPixel& background, const PixelRect& rect, Framebuffer& out) {
+  ResolveTarget target{linear,
+                       tile.depth,
+                       kTileSize,
+                       tile.samples,
+                       ssaa,
+                       out.width,
+                       exposure,
+                       &srgb_tables(),
+                       out.rgba8.data(),
+                       out.depth.data(),
+                       out.linear.empty() ? nullptr : out.linear.data()};
+  target.grid_x0 = tile.x0;
+  target.grid_y0 = tile.y0;
+  if (ssaa != 1 || tile.samples != 1) return resolve_rect(target, rect);
+  // One sample per output pixel: a pixel that sees nothing resolves to the background pixel,
+  // which resolve_background computed by resolve_pixel itself.
+  for (int y = rect.y0; y < rect.y1; ++y)
+    for (int x = rect.x0; x < rect.x1; ++x) {
+      if (tile.ids[tile.pixel(x, y)] == kNoTriangle)
+        put_background(background, size_t(y) * out.width + x, out);
+      else
+        resolve_pixel(target, x, y);
+    }
 }
 
 void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& visibility, int ssaa,

@@ -131,12 +131,6 @@ struct PixelRect {
   int x0, y0, x1, y1;  // [x0, x1) × [y0, y1)
 };
 void prepare_framebuffer(int width, int height, bool keep_linear, Framebuffer& out);
-// The resolve of the output pixels of one tile, from its samples and shaded colours (ssaa must
-// divide kTileSize), and of any rectangle, from the whole sample grid's.
-void run_resolve_tile(const TileSamples& tile, const glm::vec3* linear, int ssaa, float exposure,
-                      const PixelRect& rect, Framebuffer& out);
-void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& visibility, int ssaa,
-                 float exposure, const PixelRect& rect, Framebuffer& out);
 // What the resolve writes for an output pixel all of whose samples are background, and the
 // fill of a rectangle (at most kTileSize wide) with it: the resolve of a tile no triangle
 // touches, without its samples.
@@ -148,5 +142,12 @@ struct BackgroundPixel {
 // ssaa must divide kTileSize, and samples be at most 8.
 BackgroundPixel resolve_background(glm::vec3 background, int ssaa, int samples, float exposure);
 void fill_background(const BackgroundPixel& pixel, const PixelRect& rect, Framebuffer& out);
+// The resolve of the output pixels of one tile, from its samples and shaded colours (ssaa must
+// divide kTileSize; `background` is resolve_background's pixel), and of any rectangle, from the
+// whole sample grid's.
+void run_resolve_tile(const TileSamples& tile, const glm::vec3* linear, int ssaa, float exposure,
+                      const BackgroundPixel& background, const PixelRect& rect, Framebuffer& out);
+void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& visibility, int ssaa,
+                 float exposure, const PixelRect& rect, Framebuffer& out);
 
 }  // namespace facet
