@@ -10,3 +10,15 @@
 #else
 #define FACET_HD
 #endif
+
+namespace facet {
+
+// ⌊x⌋ for |x| < 2^31 (not NaN): the truncation, one less where it rounded up — exactly
+// int(std::floor(x)), in three instructions where the x86-64 baseline (no SSE4.1 roundss)
+// expands std::floor into a dozen. The samplers and shadow lookups floor several times a pixel.
+FACET_HD inline int floor_to_int(float x) {
+  const int i = int(x);
+  return i - int(float(i) > x);
+}
+
+}  // namespace facet

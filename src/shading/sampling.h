@@ -52,9 +52,16 @@ FACET_HD inline int wrap(int i, int size) {
 // plain conversion is undefined. Past 2^30 a float is a whole number and fmod is exact, so the
 // wrapped texel is still the exact one; NaN and ±inf take texel 0.
 FACET_HD inline int floor_texel(float x, int size) {
+  // Below 2^30 no float lies within 1 of -2^30, so |x| < 2^30 exactly when |⌊x⌋| < 2^30.
+  if (std::abs(x) < 1073741824.0f) return floor_to_int(x);
   float f = std::floor(x);
-  if (!(std::abs(f) < 1073741824.0f)) f = std::isfinite(f) ? std::fmod(f, float(size)) : 0.0f;
+  f = std::isfinite(f) ? std::fmod(f, float(size)) : 0.0f;
   return int(f);
+}
+
+// ⌊x⌋ as a float: std::floor's value, by floor_to_int where |x| < 2^30, where it is exact.
+FACET_HD inline float floor_float(float x) {
+  return std::abs(x) < 1073741824.0f ? float(floor_to_int(x)) : std::floor(x);
 }
 
 }  // namespace sampling_detail
@@ -69,7 +76,7 @@ FACET_HD inline glm::vec4 sample_nearest(const TextureLevelView& level, glm::vec
 FACET_HD inline glm::vec4 sample_bilinear(const TextureLevelView& level, glm::vec2 uv) {
   using namespace sampling_detail;
   float x = uv.x * level.width - 0.5f, y = uv.y * level.height - 0.5f;
-  float fx = std::floor(x), fy = std::floor(y);
+  float fx = floor_float(x), fy = floor_float(y);
   int i = floor_texel(x, level.width), j = floor_texel(y, level.height);
   float ax = x - fx, ay = y - fy;
   // Wrap the 2×2 footprint once: its second column/row is the next texel, or texel 0 past the edge.

@@ -157,7 +157,7 @@ FACET_HD inline float shadow_visibility(const ShadowMapView& map, glm::vec3 p) {
   if (map.type != LightType::kPoint) {
     float x, y, depth;
     if (!project(map.faces[0], size, p, x, y, depth)) return 1.0f;
-    int i = int(std::floor(x)), j = int(std::floor(y));
+    int i = floor_to_int(x), j = floor_to_int(y);
     if (i >= 1 && j >= 1 && i + 1 < size && j + 1 < size)
       return lit_3x3_inside(map.faces[0], size, i, j, depth) / 9.0f;
     float sum = 0.0f;
@@ -171,7 +171,7 @@ FACET_HD inline float shadow_visibility(const ShadowMapView& map, glm::vec3 p) {
   const ShadowFaceView& home = map.faces[cube_face_of(d)];
   float home_x, home_y, home_depth;
   if (!project(home, size, p, home_x, home_y, home_depth)) return 1.0f;
-  const int ci = int(std::floor(home_x)), cj = int(std::floor(home_y));
+  const int ci = floor_to_int(home_x), cj = floor_to_int(home_y);
   if (ci >= 1 && cj >= 1 && ci + 1 < size && cj + 1 < size)
     return lit_3x3_inside(home, size, ci, cj, home_depth) / 9.0f;
   const float texel = 2.0f / float(size);
@@ -194,8 +194,8 @@ FACET_HD inline float shadow_visibility(const ShadowMapView& map, glm::vec3 p) {
         continue;
       }
       project(face, size, map.light_position + tap, tx, ty, unused);
-      sum += lit(face, size, std::clamp(int(std::floor(tx)), 0, size - 1),
-                 std::clamp(int(std::floor(ty)), 0, size - 1), depth);
+      sum += lit(face, size, std::clamp(floor_to_int(tx), 0, size - 1),
+                 std::clamp(floor_to_int(ty), 0, size - 1), depth);
     }
   }
   return sum / 9.0f;
