@@ -2,6 +2,7 @@
 // shade_visible_pixel (pipeline/shade_pixel.h, shared with the CUDA backend).
 #include <algorithm>
 
+#include "pipeline/shade_simd.h"
 #include "pipeline/stages.h"
 
 namespace facet {
@@ -36,17 +37,65 @@ void run_shade_tile(const ShadeInputs& in, int width, int height, const TileSamp
   auto visibility = [shadows](int light, glm::vec3 p, glm::vec3 n) {
     return shadows ? shadows->visibility(size_t(light), p, n) : 1.0f;
   };
+  auto shade_scalar = [&](int x, int y) {
+    const size_t pixel = tile.pixel(x, y);
+    linear[pixel] =
+        shade_visible_pixel(in.data, in.triangles->data(), &tile.ids[pixel * tile.samples],
+                            tile.samples, x, y, in.background, visibility);
+  };
+  // The SIMD path (shade_simd.h) takes one-sample pixels, with shadow maps or none.
+  const auto* maps = dynamic_cast<const ShadowMapSet*>(shadows);
+  if (tile.samples != 1 || (shadows && !maps)) {
+    for (int y = tile.y0; y < y1; ++y)
+      for (int x = tile.x0; x < x1; ++x) shade_scalar(x, y);
+    return;
+  }
+  // The tile's fragments whose material the SIMD path takes, then shaded a material at a time.
+  uint16_t pixels[kTilePixels];
+  uint32_t ids[kTilePixels], materials[kTilePixels];
+  int count = 0;
+  const ShadingData& d = in.data;
   for (int y = tile.y0; y < y1; ++y)
     for (int x = tile.x0; x < x1; ++x) {
       const size_t pixel = tile.pixel(x, y);
-      const uint32_t* ids = &tile.ids[pixel * tile.samples];
-      // Most pixels of a tile on a silhouette see nothing; one sample of nothing is exactly the
-      // background, which shade_visible_pixel would return too.
-      linear[pixel] = tile.samples == 1 && ids[0] == kNoTriangle
-                          ? in.background
-                          : shade_visible_pixel(in.data, in.triangles->data(), ids, tile.samples, x,
-                                                y, in.background, visibility);
+      const uint32_t id = tile.ids[pixel];
+      // Most pixels of a tile on a silhouette see nothing: the background, as
+      // shade_visible_pixel would return it.
+      if (id == kNoTriangle) {
+        linear[pixel] = in.background;
+        continue;
+      }
+      const uint32_t material = d.sources[d.attributes[id].source].material;
+      if (!simd_shades(d, d.materials[material])) {
+        shade_scalar(x, y);
+        continue;
+      }
+      pixels[count] = uint16_t(pixel);
+      ids[count] = id;
+      materials[count] = material;
+      ++count;
     }
+  const ShadowMapView* views = maps ? maps->views.data() : nullptr;
+  while (count > 0) {
+    // Take out the first fragment's material; the rest keep their order.
+    const uint32_t material = materials[0];
+    uint16_t batch_pixels[kTilePixels];
+    uint32_t batch_ids[kTilePixels];
+    int batch = 0, rest = 0;
+    for (int f = 0; f < count; ++f) {
+      if (materials[f] == material) {
+        batch_pixels[batch] = pixels[f];
+        batch_ids[batch++] = ids[f];
+      } else {
+        pixels[rest] = pixels[f];
+        ids[rest] = ids[f];
+        materials[rest++] = materials[f];
+      }
+    }
+    shade_fragments_simd(d, in.triangles->data(), views, int(material), batch_pixels, batch_ids,
+                         batch, tile.x0, tile.y0, linear);
+    count = rest;
+  }
 }
 
 }  // namespace facet

@@ -1,0 +1,433 @@
+// Highway's foreach_target re-includes this file once per SIMD target (HWY_TARGET_INCLUDE).
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "pipeline/shade_simd.cpp"
+#include "pipeline/shade_simd.h"
+
+#include <hwy/foreach_target.h>  // must come before highway.h
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace facet {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+using DF = hn::ScalableTag<float>;
+using DI = hn::RebindToSigned<DF>;
+using VF = hn::Vec<DF>;
+using VI = hn::Vec<DI>;
+using MF = hn::Mask<DF>;
+
+constexpr int kMaxLanes = 16;  // AVX-512's floats; narrower targets use the first lanes
+static_assert(HWY_LANES(float) <= kMaxLanes, "the staging arrays hold one vector");
+
+struct V3 {
+  VF x, y, z;
+};
+HWY_INLINE V3 splat(DF df, glm::vec3 v) {
+  return {hn::Set(df, v.x), hn::Set(df, v.y), hn::Set(df, v.z)};
+}
+HWY_INLINE V3 operator+(V3 a, V3 b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+HWY_INLINE V3 operator-(V3 a, V3 b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+HWY_INLINE V3 operator*(V3 a, V3 b) {
+  return {a.x * b.x, a.y * b.y, a.z * b.z};
+}
+HWY_INLINE V3 operator*(V3 a, VF s) {
+  return {a.x * s, a.y * s, a.z * s};
+}
+HWY_INLINE V3 operator/(V3 a, VF s) {
+  return {a.x / s, a.y / s, a.z / s};
+}
+// glm's order: (x + y) + z.
+HWY_INLINE VF dot(V3 a, V3 b) {
+  return (a.x * b.x + a.y * b.y) + a.z * b.z;
+}
+HWY_INLINE V3 select(MF m, V3 a, V3 b) {
+  return {hn::IfThenElse(m, a.x, b.x), hn::IfThenElse(m, a.y, b.y), hn::IfThenElse(m, a.z, b.z)};
+}
+
+// What the scalar staging loop reads per lane: the barycentric inputs and vertex indices.
+struct alignas(64) Staged {
+  float lambda[3][kMaxLanes];   // screen-space barycentrics E_k / (2·area), not yet clamped
+  float inv_w[3][kMaxLanes];    // 1/w of the piece's vertices
+  float bary[3][3][kMaxLanes];  // the piece's vertices in the source triangle
+  int32_t vertex[3][kMaxLanes];
+  float facing[kMaxLanes];  // -1 for a back face (lit from the side the viewer sees)
+};
+
+// b0·a[v0] + b1·a[v1] + b2·a[v2] for a vec3 (or, with `components` 2, vec2) attribute, as
+// interpolate_vertex does, gathering the three vertices' components.
+HWY_INLINE V3 interpolate(DF df, const float* attribute, int components, const VI* vertex,
+                          const VF* b) {
+  const DI di;
+  VF out[3];
+  for (int c = 0; c < components; ++c) {
+    VF sum;
+    for (int k = 0; k < 3; ++k) {
+      const VI index = hn::Add(hn::Mul(vertex[k], hn::Set(di, components)), hn::Set(di, c));
+      const VF term = b[k] * hn::GatherIndex(df, attribute, index);
+      sum = k == 0 ? term : sum + term;
+    }
+    out[c] = sum;
+  }
+  return {out[0], out[1], components == 3 ? out[2] : hn::Zero(df)};
+}
+
+// i mod size, in [0, size), of whole-number floats below 2^23 in magnitude: the quotient's
+// rounding can leave the remainder one `size` out, which the two selects put back.
+HWY_INLINE VI wrap(DF df, VF i, float size) {
+  const VF s = hn::Set(df, size);
+  VF r = i - hn::Floor(i / s) * s;
+  r = hn::IfThenElse(hn::Lt(r, hn::Zero(df)), r + s, r);
+  r = hn::IfThenElse(hn::Ge(r, s), r - s, r);
+  return hn::ConvertTo(DI(), r);
+}
+
+// The diffuse map's rgb at uv, as sample_texture with a nearest or bilinear filter. Lanes
+// whose texel coordinates are 2^23 or more (or not finite) are set in `far`, for the scalar
+// sampler.
+HWY_INLINE V3 sample_rgb(DF df, const TextureLevelView& level, TextureFilter filter, VF u, VF v,
+                         MF& far) {
+  const DI di;
+  const float width = float(level.width), height = float(level.height);
+  const float* texels = &level.texels[0].x;
+  const VF limit = hn::Set(df, 8388608.0f);
+  VF x = u * hn::Set(df, width), y = v * hn::Set(df, height);
+  if (filter == TextureFilter::kBilinear) {
+    x = x - hn::Set(df, 0.5f);
+    y = y - hn::Set(df, 0.5f);
+  }
+  const MF near = hn::And(hn::Lt(hn::Abs(x), limit), hn::Lt(hn::Abs(y), limit));
+  far = hn::Not(near);
+  x = hn::IfThenElseZero(near, x);
+  y = hn::IfThenElseZero(near, y);
+  const VF fx = hn::Floor(x), fy = hn::Floor(y);
+  const VI i0 = wrap(df, fx, width), j0 = wrap(df, fy, height);
+  const VI w = hn::Set(di, level.width);
+  auto fetch = [&](VI i, VI j, int c) {
+    const VI index = hn::Add(hn::ShiftLeft<2>(hn::Add(hn::Mul(j, w), i)), hn::Set(di, c));
+    return hn::GatherIndex(df, texels, index);
+  };
+  if (filter == TextureFilter::kNearest)
+    return {fetch(i0, j0, 0), fetch(i0, j0, 1), fetch(i0, j0, 2)};
+  const VI one = hn::Set(di, 1);
+  const VI i1 = hn::IfThenZeroElse(hn::Eq(hn::Add(i0, one), w), hn::Add(i0, one));
+  const VI j1 =
+      hn::IfThenZeroElse(hn::Eq(hn::Add(j0, one), hn::Set(di, level.height)), hn::Add(j0, one));
+  // glm::mix(a, b, t) = a·(1 − t) + b·t, per channel.
+  const VF ax = x - fx, ay = y - fy;
+  const VF bx = hn::Set(df, 1.0f) - ax, by = hn::Set(df, 1.0f) - ay;
+  VF rgb[3];
+  for (int c = 0; c < 3; ++c) {
+    const VF bottom = fetch(i0, j0, c) * bx + fetch(i1, j0, c) * ax;
+    const VF top = fetch(i0, j1, c) * bx + fetch(i1, j1, c) * ax;
+    rgb[c] = bottom * by + top * ay;
+  }
+  return {rgb[0], rgb[1], rgb[2]};
+}
+
+// V of one light's shadow map at the points p with unit normals n, as ShadowMapSet::visibility
+// (shadow_lookup_point, then shadow_visibility): 3×3 PCF in the point's face, the taps read by
+// gathers when all nine lie in one drawn tile of the face; any other lane (a block across a
+// tile or face edge) takes the scalar lookup.
+HWY_INLINE VF shadow_visibility_simd(DF df, const ShadowMapView& map, V3 p, V3 n, MF active) {
+  const DI di;
+  // shadow_lookup_point: off the surface along n by half a texel, most where the light grazes.
+  V3 l;
+  VF texel = hn::Set(df, map.texel_size);
+  MF moved = active;
+  if (map.type == LightType::kDirectional) {
+    const glm::vec3 forward = map.faces[0].forward;
+    l = splat(df, -forward);
+  } else {
+    const V3 d = splat(df, map.light_position) - p;
+    const VF distance = hn::Sqrt(dot(d, d));
+    moved = hn::And(moved, hn::Gt(distance, hn::Zero(df)));
+    l = d / distance;
+    texel = texel * distance;
+  }
+  const VF cos_angle = hn::Min(hn::Max(dot(n, l), hn::Set(df, -1.0f)), hn::Set(df, 1.0f));
+  const VF sin_angle = hn::Sqrt(hn::Set(df, 1.0f) - cos_angle * cos_angle);
+  const V3 q = select(moved, p + n * ((hn::Set(df, kShadowNormalOffset) * texel) * sin_angle), p);
+
+  VI face = hn::Zero(di);
+  if (map.type == LightType::kPoint) {  // cube_face_of
+    const V3 d = q - splat(df, map.light_position);
+    const VF ax = hn::Abs(d.x), ay = hn::Abs(d.y), az = hn::Abs(d.z);
+    const MF x_major = hn::And(hn::Ge(ax, ay), hn::Ge(ax, az));
+    const MF y_major = hn::Ge(ay, az);
+    const VI one = hn::Set(di, 1);
+    auto pick = [&](VF coordinate, int positive) {
+      return hn::Add(hn::Set(di, positive),
+                     hn::IfThenElseZero(hn::RebindMask(di, hn::Lt(coordinate, hn::Zero(df))), one));
+    };
+    face = hn::IfThenElse(hn::RebindMask(di, x_major), pick(d.x, 0),
+                          hn::IfThenElse(hn::RebindMask(di, y_major), pick(d.y, 2), pick(d.z, 4)));
+  }
+
+  const int size = map.size;
+  const VF size_f = hn::Set(df, float(size)), half = hn::Set(df, 0.5f);
+  VF visibility = hn::Set(df, 1.0f);
+  MF scalar = hn::FirstN(df, 0);
+  for (int f = 0; f < map.face_count; ++f) {
+    const MF in_face = hn::And(active, hn::RebindMask(df, hn::Eq(face, hn::Set(di, f))));
+    if (hn::AllFalse(df, in_face)) continue;
+    const ShadowFaceView& view = map.faces[f];
+    // glm's mat4 · vec4: (m0·x + m1·y) + (m2·z + m3·1).
+    const glm::mat4& m = view.view_projection;
+    VF c[4];
+    for (int r = 0; r < 4; ++r)
+      c[r] = (hn::Set(df, m[0][r]) * q.x + hn::Set(df, m[1][r]) * q.y) +
+             (hn::Set(df, m[2][r]) * q.z + hn::Set(df, m[3][r]));
+    const VF inv_w = hn::Set(df, 1.0f) / c[3];
+    const VF px = (c[0] * inv_w * half + half) * size_f;
+    const VF py = (half - c[1] * inv_w * half) * size_f;
+    const VF depth = c[2] * inv_w * half + half;
+    const VF far_off = hn::Set(df, 1073741824.0f);
+    MF on_map = hn::And(hn::Gt(c[3], hn::Zero(df)),
+                        hn::And(hn::Lt(hn::Abs(px), far_off), hn::Lt(hn::Abs(py), far_off)));
+    on_map = hn::And(in_face, hn::And(on_map, hn::Le(depth, hn::Set(df, 1.0f))));
+    // Lanes off the map (or behind the light) stay lit.
+    const VI ci = hn::ConvertTo(di, hn::Floor(hn::IfThenElseZero(on_map, px)));
+    const VI cj = hn::ConvertTo(di, hn::Floor(hn::IfThenElseZero(on_map, py)));
+    const VI one = hn::Set(di, 1);
+    const VI i0 = hn::Sub(ci, one), i2 = hn::Add(ci, one), j0 = hn::Sub(cj, one),
+             j2 = hn::Add(cj, one);
+    auto same_tile = [](VI a, VI b) { return hn::Eq(hn::ShiftRight<6>(a), hn::ShiftRight<6>(b)); };
+    static_assert(kShadowTile == 64, "tile of a texel: >> 6");
+    const auto inside =
+        hn::And(hn::And(hn::Gt(i0, hn::Set(di, -1)), hn::Gt(j0, hn::Set(di, -1))),
+                hn::And(hn::And(hn::Lt(i2, hn::Set(di, size)), hn::Lt(j2, hn::Set(di, size))),
+                        hn::And(same_tile(i0, i2), same_tile(j0, j2))));
+    const MF gathered = hn::And(on_map, hn::RebindMask(df, inside));
+    scalar = hn::Or(scalar, hn::AndNot(gathered, on_map));
+    if (hn::AllFalse(df, gathered)) continue;
+    // Which tile each lane's block lies in, and whether anything was drawn there.
+    const VI tile = hn::IfThenElseZero(
+        hn::RebindMask(di, gathered),
+        hn::Add(hn::Mul(hn::ShiftRight<6>(j0), hn::Set(di, view.tiles_x)), hn::ShiftRight<6>(i0)));
+    alignas(64) int32_t tiles[kMaxLanes], drawn[kMaxLanes];
+    hn::Store(tile, di, tiles);
+    for (size_t lane = 0; lane < hn::Lanes(df); ++lane) drawn[lane] = view.tile_drawn[tiles[lane]];
+    const MF read =
+        hn::And(gathered, hn::RebindMask(df, hn::Ne(hn::Load(di, drawn), hn::Zero(di))));
+    const VI base = hn::IfThenElseZero(
+        hn::RebindMask(di, read),
+        hn::Add(hn::ShiftLeft<12>(tile), hn::Add(hn::ShiftLeft<6>(hn::And(j0, hn::Set(di, 63))),
+                                                 hn::And(i0, hn::Set(di, 63)))));
+    VF count = hn::Zero(df);
+    const VF unit = hn::Set(df, 1.0f);
+    for (int dj = 0; dj < 3; ++dj)
+      for (int di_ = 0; di_ < 3; ++di_) {
+        const VF tap =
+            hn::GatherIndex(df, view.depth, hn::Add(base, hn::Set(di, dj * kShadowTile + di_)));
+        count = count + hn::IfThenElseZero(hn::Ge(tap, depth), unit);
+      }
+    // lit_3x3_inside's count over 9; an undrawn tile is 9 of 9.
+    visibility = hn::IfThenElse(read, count / hn::Set(df, 9.0f), visibility);
+  }
+  if (!hn::AllFalse(df, scalar)) {
+    alignas(64) float qx[kMaxLanes], qy[kMaxLanes], qz[kMaxLanes], v[kMaxLanes];
+    hn::Store(q.x, df, qx);
+    hn::Store(q.y, df, qy);
+    hn::Store(q.z, df, qz);
+    hn::Store(visibility, df, v);
+    alignas(64) int32_t take[kMaxLanes];
+    hn::Store(hn::VecFromMask(di, hn::RebindMask(di, scalar)), di, take);
+    for (size_t lane = 0; lane < hn::Lanes(df); ++lane)
+      if (take[lane]) v[lane] = shadow_visibility(map, glm::vec3(qx[lane], qy[lane], qz[lane]));
+    visibility = hn::Load(df, v);
+  }
+  return visibility;
+}
+
+void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const ShadowMapView* maps,
+                    int material_index, const uint16_t* pixels, const uint32_t* ids, int count,
+                    int x0, int y0, glm::vec3* linear) {
+  const DF df;
+  const DI di;
+  const int lanes = int(hn::Lanes(df));
+  const Material& material = d.materials[material_index];
+  const float* world = &d.world[0].x;
+  const float* normals = &d.normal[0].x;
+  const float* uvs = &d.uv[0].x;
+  const float specular_norm = (material.ns + 8.0f) / (8.0f * kPi);
+  const bool has_specular = material.ks != glm::vec3(0.0f);
+  Staged staged;
+  alignas(64) float out[3][kMaxLanes];
+  for (int first = 0; first < count; first += lanes) {
+    // Scalar staging; a last, partial vector repeats its last fragment.
+    for (int lane = 0; lane < lanes; ++lane) {
+      const int f = std::min(first + lane, count - 1);
+      const uint32_t id = ids[f];
+      const TriangleSetup& t = triangles[id];
+      const TriangleAttributes& a = d.attributes[id];
+      const SourceTriangle& source = d.sources[a.source];
+      const int x = x0 + pixels[f] % kTileSize, y = y0 + pixels[f] / kTileSize;
+      // E_k at the pixel centre, exactly as the raster has it, then over 2·area in double.
+      const int64_t px = int64_t(x) * kSubpixelScale + kSubpixelScale / 2;
+      const int64_t py = int64_t(y) * kSubpixelScale + kSubpixelScale / 2;
+      const double inv_area2 = 1.0 / double(a.area2);
+      for (int k = 0; k < 3; ++k) {
+        const int64_t e = int64_t(t.a[k]) * px + int64_t(t.b[k]) * py + edge_constant(t, k);
+        staged.lambda[k][lane] = float(double(e) * inv_area2);
+        staged.inv_w[k][lane] = a.inv_w[k];
+        for (int c = 0; c < 3; ++c) staged.bary[k][c][lane] = a.source_bary[k][c];
+        staged.vertex[k][lane] = int32_t(source.v[k]);
+      }
+      staged.facing[lane] = a.back_facing ? -1.0f : 1.0f;
+    }
+
+    // interpolate_pixel: clamp onto the triangle, normalise, then b/w and 1/w.
+    VF l[3], sum = hn::Zero(df);
+    for (int k = 0; k < 3; ++k) {
+      l[k] = hn::Max(hn::Load(df, staged.lambda[k]), hn::Zero(df));
+      sum = sum + l[k];
+    }
+    const VF inv_sum = hn::Set(df, 1.0f) / sum;
+    VF num[3] = {hn::Zero(df), hn::Zero(df), hn::Zero(df)}, den = hn::Zero(df);
+    for (int k = 0; k < 3; ++k) {
+      const VF lk = l[k] * inv_sum, inv_w = hn::Load(df, staged.inv_w[k]);
+      for (int c = 0; c < 3; ++c) num[c] = num[c] + lk * (hn::Load(df, staged.bary[k][c]) * inv_w);
+      den = den + lk * inv_w;
+    }
+    const VF inv_den = hn::Set(df, 1.0f) / den;
+    const VF b[3] = {num[0] * inv_den, num[1] * inv_den, num[2] * inv_den};
+    const VI vertex[3] = {hn::Load(di, staged.vertex[0]), hn::Load(di, staged.vertex[1]),
+                          hn::Load(di, staged.vertex[2])};
+    const V3 position = interpolate(df, world, 3, vertex, b);
+    V3 normal = interpolate(df, normals, 3, vertex, b);
+    const V3 uv = interpolate(df, uvs, 2, vertex, b);
+
+    // evaluate_material: the diffuse map, if any; ks and ke are constants (simd_shades).
+    V3 albedo = splat(df, material.kd);
+    if (material.map_kd >= 0) {
+      const TextureView& texture = d.textures[material.map_kd];
+      MF far;
+      V3 rgb = sample_rgb(df, texture.levels[0], d.filter, uv.x, uv.y, far);
+      if (!hn::AllFalse(df, far)) {
+        alignas(64) float u[kMaxLanes], v[kMaxLanes], r[kMaxLanes], g[kMaxLanes], bl[kMaxLanes];
+        alignas(64) int32_t take[kMaxLanes];
+        hn::Store(uv.x, df, u);
+        hn::Store(uv.y, df, v);
+        hn::Store(rgb.x, df, r);
+        hn::Store(rgb.y, df, g);
+        hn::Store(rgb.z, df, bl);
+        hn::Store(hn::VecFromMask(di, hn::RebindMask(di, far)), di, take);
+        for (int lane = 0; lane < lanes; ++lane) {
+          if (!take[lane]) continue;
+          const glm::vec4 texel =
+              sample_texture(texture, glm::vec2(u[lane], v[lane]), UvGradient{}, d.filter, 1);
+          r[lane] = texel.r;
+          g[lane] = texel.g;
+          bl[lane] = texel.b;
+        }
+        rgb = {hn::Load(df, r), hn::Load(df, g), hn::Load(df, bl)};
+      }
+      albedo = albedo * rgb;
+    }
+
+    // The surface frame: unit normal (towards the viewer for back faces) and unit v.
+    const VF length = hn::Sqrt(dot(normal, normal));
+    normal = select(hn::Gt(length, hn::Zero(df)), normal / length,
+                    splat(df, glm::vec3(0.0f, 1.0f, 0.0f)));
+    normal = normal * hn::Load(df, staged.facing);
+    const V3 to_eye_unnormalised = splat(df, d.eye) - position;
+    const VF eye_distance = hn::Sqrt(dot(to_eye_unnormalised, to_eye_unnormalised));
+    const V3 to_eye =
+        select(hn::Gt(eye_distance, hn::Zero(df)), to_eye_unnormalised / eye_distance, normal);
+
+    // shade_blinn_phong.
+    V3 radiance = splat(df, material.ke) + splat(df, d.ambient) * albedo;
+    const V3 brdf_diffuse = albedo / hn::Set(df, kPi);
+    for (int i = 0; i < d.light_count; ++i) {
+      const Light& light = d.lights[i];
+      V3 to_light, irradiance;
+      MF reaches = hn::FirstN(df, size_t(lanes));
+      if (light.type == LightType::kDirectional) {
+        to_light = splat(df, -light.direction);
+        irradiance = splat(df, light.color * light.irradiance);
+      } else {
+        const V3 dl = splat(df, light.position) - position;
+        const VF r2 = dot(dl, dl);
+        reaches = hn::Gt(r2, hn::Zero(df));
+        to_light = dl / hn::Sqrt(r2);
+        VF e = hn::Set(df, light.power) / (hn::Set(df, 4.0f * kPi) * r2);
+        if (light.type == LightType::kSpot) {
+          const VF x = dot({hn::Neg(to_light.x), hn::Neg(to_light.y), hn::Neg(to_light.z)},
+                           splat(df, light.direction));
+          if (light.cos_inner <= light.cos_outer) {
+            e = hn::IfThenElseZero(hn::Ge(x, hn::Set(df, light.cos_inner)), e);
+          } else {
+            const VF t = hn::Min(hn::Max((x - hn::Set(df, light.cos_outer)) /
+                                             hn::Set(df, light.cos_inner - light.cos_outer),
+                                         hn::Zero(df)),
+                                 hn::Set(df, 1.0f));
+            e = e * (t * t * (hn::Set(df, 3.0f) - hn::Set(df, 2.0f) * t));
+          }
+        }
+        irradiance = splat(df, light.color) * e;
+      }
+      const VF n_dot_l = dot(normal, to_light);
+      const MF lit_anything =
+          hn::Or(hn::Or(hn::Ne(irradiance.x, hn::Zero(df)), hn::Ne(irradiance.y, hn::Zero(df))),
+                 hn::Ne(irradiance.z, hn::Zero(df)));
+      MF active = hn::And(reaches, hn::And(hn::Gt(n_dot_l, hn::Zero(df)), lit_anything));
+      if (hn::AllFalse(df, active)) continue;
+      if (maps) {
+        const VF v = shadow_visibility_simd(df, maps[i], position, normal, active);
+        active = hn::And(active, hn::Ne(v, hn::Zero(df)));
+        irradiance = irradiance * v;
+      }
+      V3 brdf = brdf_diffuse;
+      if (has_specular) {
+        const V3 h = to_light + to_eye;
+        const VF h_length = hn::Sqrt(dot(h, h));
+        const MF has_half = hn::Gt(h_length, hn::Zero(df));
+        const VF n_dot_h = hn::Max(hn::Zero(df), dot(normal, h / h_length));
+        // std::pow lane by lane: the scalar path's very function.
+        alignas(64) float power[kMaxLanes];
+        hn::Store(n_dot_h, df, power);
+        for (int lane = 0; lane < lanes; ++lane) power[lane] = std::pow(power[lane], material.ns);
+        const V3 lobe = splat(df, material.ks * specular_norm) * hn::Load(df, power);
+        brdf = select(has_half, brdf + lobe, brdf);
+      }
+      radiance = select(active, radiance + irradiance * brdf * n_dot_l, radiance);
+    }
+    hn::Store(radiance.x, df, out[0]);
+    hn::Store(radiance.y, df, out[1]);
+    hn::Store(radiance.z, df, out[2]);
+    for (int lane = 0; lane < lanes && first + lane < count; ++lane)
+      linear[pixels[first + lane]] = glm::vec3(out[0][lane], out[1][lane], out[2][lane]);
+  }
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace facet
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace facet {
+
+HWY_EXPORT(ShadeFragments);
+
+bool simd_shades(const ShadingData& d, const Material& material) {
+  if (material.map_normal >= 0 || material.map_ks >= 0 || material.map_ke >= 0) return false;
+  if (d.filter != TextureFilter::kNearest && d.filter != TextureFilter::kBilinear) return false;
+  if (material.map_kd < 0) return true;
+  const TextureLevelView& level = d.textures[material.map_kd].levels[0];
+  return int64_t(level.width) * level.height * 4 < (int64_t(1) << 31);
+}
+
+void shade_fragments_simd(const ShadingData& d, const TriangleSetup* triangles,
+                          const ShadowMapView* maps, int material, const uint16_t* pixels,
+                          const uint32_t* ids, int count, int x0, int y0, glm::vec3* linear) {
+  HWY_DYNAMIC_DISPATCH(ShadeFragments)
+  (d, triangles, maps, material, pixels, ids, count, x0, y0, linear);
+}
+
+}  // namespace facet
+#endif  // HWY_ONCE

@@ -1,0 +1,33 @@
+// The shade stage's SIMD path: the fragments of one tile that see one triangle at their pixel
+// centre, shaded a vector of lanes at a time (16 on AVX-512) with Google Highway, compiled for
+// every x86 target it has and chosen at run time like the raster's blocks (depth_span.h).
+//
+// It evaluates SPEC §4–5 as shade_triangle_at (shade_pixel.h) does — perspective-correct
+// barycentrics, interpolated position, normal and uv, the material's diffuse map, normalised
+// Blinn-Phong over every light and the 3×3 PCF shadow-map lookup — in the same order of
+// operations, but in float where the scalar path interpolates in double, so a pixel may differ
+// from it in the last bits of its linear colour. The scalar path stays the reference: it shades
+// what this path does not take (simd_shades false, one lane's texel coordinate or shadow tap
+// outside the cases below), and it is what the CUDA backend runs.
+#pragma once
+
+#include <cstdint>
+
+#include "pipeline/shade_pixel.h"
+#include "shading/shadow_map.h"
+
+namespace facet {
+
+// Whether fragments of `material` can take the SIMD path: no normal, specular or emission map,
+// a nearest or bilinear filter (no LOD), and a diffuse map small enough for 32-bit lane indices.
+bool simd_shades(const ShadingData& d, const Material& material);
+
+// Shades `count` fragments of the tile whose first pixel is (x0, y0), all of material
+// `material` (simd_shades true): fragment f is pixel pixels[f] of the tile (y · kTileSize + x)
+// and sees triangle ids[f]. Writes linear[pixels[f]]. `maps`: each light's shadow map, or null
+// when shadows are off.
+void shade_fragments_simd(const ShadingData& d, const TriangleSetup* triangles,
+                          const ShadowMapView* maps, int material, const uint16_t* pixels,
+                          const uint32_t* ids, int count, int x0, int y0, glm::vec3* linear);
+
+}  // namespace facet
