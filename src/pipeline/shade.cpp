@@ -55,6 +55,8 @@ void run_shade_tile(const ShadeInputs& in, int width, int height, const TileSamp
   uint32_t ids[kTilePixels], materials[kTilePixels];
   int count = 0;
   const ShadingData& d = in.data;
+  uint32_t last_material = kNoTriangle;  // simd_shades of the last material seen
+  bool last_simd = false;
   for (int y = tile.y0; y < y1; ++y)
     for (int x = tile.x0; x < x1; ++x) {
       const size_t pixel = tile.pixel(x, y);
@@ -66,7 +68,11 @@ void run_shade_tile(const ShadeInputs& in, int width, int height, const TileSamp
         continue;
       }
       const uint32_t material = d.sources[d.attributes[id].source].material;
-      if (!simd_shades(d, d.materials[material])) {
+      if (material != last_material) {
+        last_material = material;
+        last_simd = simd_shades(d, d.materials[material]);
+      }
+      if (!last_simd) {
         shade_scalar(x, y);
         continue;
       }

@@ -6,6 +6,8 @@
 #include <hwy/foreach_target.h>  // must come before highway.h
 #include <hwy/highway.h>
 
+#include "hwy/contrib/math/math-inl.h"
+
 HWY_BEFORE_NAMESPACE();
 namespace facet {
 namespace HWY_NAMESPACE {
@@ -49,9 +51,17 @@ HWY_INLINE V3 select(MF m, V3 a, V3 b) {
   return {hn::IfThenElse(m, a.x, b.x), hn::IfThenElse(m, a.y, b.y), hn::IfThenElse(m, a.z, b.z)};
 }
 
+// x^e for x ≥ 0, as exp(e · log x) to a few ulp (Highway's contrib/math); 0^e is 0, and 1 for
+// e = 0, as std::pow has them.
+HWY_INLINE VF power(DF df, VF x, float e) {
+  const VF positive = hn::Exp(df, hn::Log(df, hn::Max(x, hn::Set(df, 1e-30f))) * hn::Set(df, e));
+  return hn::IfThenElse(hn::Gt(x, hn::Zero(df)), positive, hn::Set(df, e == 0.0f ? 1.0f : 0.0f));
+}
+
 // What the scalar staging loop reads per lane: the barycentric inputs and vertex indices.
 struct alignas(64) Staged {
-  float lambda[3][kMaxLanes];   // screen-space barycentrics E_k / (2·area), not yet clamped
+  float edge[3][kMaxLanes];     // E_k at the pixel centre (exact in int64, then rounded)
+  float area2[kMaxLanes];       // 2·area, in the same subpixel² units
   float inv_w[3][kMaxLanes];    // 1/w of the piece's vertices
   float bary[3][3][kMaxLanes];  // the piece's vertices in the source triangle
   int32_t vertex[3][kMaxLanes];
@@ -267,13 +277,13 @@ void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const 
       const TriangleAttributes& a = d.attributes[id];
       const SourceTriangle& source = d.sources[a.source];
       const int x = x0 + pixels[f] % kTileSize, y = y0 + pixels[f] / kTileSize;
-      // E_k at the pixel centre, exactly as the raster has it, then over 2·area in double.
+      // E_k at the pixel centre, exactly as the raster has it.
       const int64_t px = int64_t(x) * kSubpixelScale + kSubpixelScale / 2;
       const int64_t py = int64_t(y) * kSubpixelScale + kSubpixelScale / 2;
-      const double inv_area2 = 1.0 / double(a.area2);
+      staged.area2[lane] = float(a.area2);
       for (int k = 0; k < 3; ++k) {
-        const int64_t e = int64_t(t.a[k]) * px + int64_t(t.b[k]) * py + edge_constant(t, k);
-        staged.lambda[k][lane] = float(double(e) * inv_area2);
+        staged.edge[k][lane] =
+            float(int64_t(t.a[k]) * px + int64_t(t.b[k]) * py + edge_constant(t, k));
         staged.inv_w[k][lane] = a.inv_w[k];
         for (int c = 0; c < 3; ++c) staged.bary[k][c][lane] = a.source_bary[k][c];
         staged.vertex[k][lane] = int32_t(source.v[k]);
@@ -281,10 +291,12 @@ void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const 
       staged.facing[lane] = a.back_facing ? -1.0f : 1.0f;
     }
 
-    // interpolate_pixel: clamp onto the triangle, normalise, then b/w and 1/w.
+    // interpolate_pixel: λ_k = E_k / (2·area), clamped onto the triangle and normalised, then
+    // b/w and 1/w.
+    const VF area2 = hn::Load(df, staged.area2);
     VF l[3], sum = hn::Zero(df);
     for (int k = 0; k < 3; ++k) {
-      l[k] = hn::Max(hn::Load(df, staged.lambda[k]), hn::Zero(df));
+      l[k] = hn::Max(hn::Load(df, staged.edge[k]) / area2, hn::Zero(df));
       sum = sum + l[k];
     }
     const VF inv_sum = hn::Set(df, 1.0f) / sum;
@@ -388,11 +400,7 @@ void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const 
         const VF h_length = hn::Sqrt(dot(h, h));
         const MF has_half = hn::Gt(h_length, hn::Zero(df));
         const VF n_dot_h = hn::Max(hn::Zero(df), dot(normal, h / h_length));
-        // std::pow lane by lane: the scalar path's very function.
-        alignas(64) float power[kMaxLanes];
-        hn::Store(n_dot_h, df, power);
-        for (int lane = 0; lane < lanes; ++lane) power[lane] = std::pow(power[lane], material.ns);
-        const V3 lobe = splat(df, material.ks * specular_norm) * hn::Load(df, power);
+        const V3 lobe = splat(df, material.ks * specular_norm) * power(df, n_dot_h, material.ns);
         brdf = select(has_half, brdf + lobe, brdf);
       }
       radiance = select(active, radiance + irradiance * brdf * n_dot_l, radiance);
