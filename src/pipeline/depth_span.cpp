@@ -43,34 +43,48 @@ HWY_INLINE hn::Mask<DF> covered_lanes(DF df, uint32_t covered, int j) {
 using BlockRow = hn::CappedTag<float, 8>;
 using EdgeRow = hn::CappedTag<int64_t, 8>;
 
+// j·s for the lanes' columns j = j0, j0 + 1, ... (at most 7), by selecting s, 2s and 4s on the
+// bits of j: AVX2 has no 64-bit multiply, and columns stored one by one and read back as a
+// vector would stall on the store forwarding.
+HWY_INLINE hn::Vec<EdgeRow> column_multiples(int64_t s, int j0) {
+  const EdgeRow d64;
+  const auto j = hn::Add(hn::Iota(d64, 0), hn::Set(d64, int64_t(j0)));
+  auto times_bit = [&](int64_t bit) {
+    return hn::IfThenElseZero(hn::Ne(hn::And(j, hn::Set(d64, bit)), hn::Zero(d64)),
+                              hn::Set(d64, s * bit));
+  };
+  return hn::Add(hn::Add(times_bit(1), times_bit(2)), times_bit(4));
+}
+
 // Visits each row of the block with its covered columns (bit j: pixel j), skipping rows with
 // none: the block's columns, less those where some edge value is negative — the sign bit of
 // the three values ORed, as in the scalar walk.
 template <typename Row>
 HWY_INLINE void for_each_covered_row(const DepthBlock& b, Row&& row) {
+  if (b.inside) {
+    for (int r = 0; r < b.rows; ++r) row(r, b.columns);
+    return;
+  }
   const EdgeRow d64;
-  constexpr int kLanes = 8;
-  alignas(64) int64_t ramp[3][kLanes];
-  if (!b.inside)
-    for (int k = 0; k < 3; ++k)
-      for (int j = 0; j < kLanes; ++j) ramp[k][j] = b.step_x[k] * j;
+  constexpr int kEdgeLanes = HWY_LANES(int64_t) < 8 ? int(HWY_LANES(int64_t)) : 8;
+  constexpr int kEdgeVectors = 8 / kEdgeLanes;
+  hn::Vec<EdgeRow> ramp[3][kEdgeVectors];
+  for (int k = 0; k < 3; ++k)
+    for (int v = 0; v < kEdgeVectors; ++v)
+      ramp[k][v] = column_multiples(b.step_x[k], v * kEdgeLanes);
   for (int r = 0; r < b.rows; ++r) {
-    uint32_t covered = b.columns;
-    if (!b.inside) {
-      const auto e0 = hn::Set(d64, b.edge[0] + b.step_y[0] * r);
-      const auto e1 = hn::Set(d64, b.edge[1] + b.step_y[1] * r);
-      const auto e2 = hn::Set(d64, b.edge[2] + b.step_y[2] * r);
-      uint32_t outside = 0;
-      for (int j = 0; j < kLanes; j += int(hn::Lanes(d64))) {
-        const auto any = hn::Or(hn::Or(hn::Add(e0, hn::Load(d64, ramp[0] + j)),
-                                       hn::Add(e1, hn::Load(d64, ramp[1] + j))),
-                                hn::Add(e2, hn::Load(d64, ramp[2] + j)));
-        uint8_t bits[8] = {};
-        hn::StoreMaskBits(d64, hn::Lt(any, hn::Zero(d64)), bits);
-        outside |= uint32_t(bits[0]) << j;
-      }
-      covered &= ~outside;
+    const auto e0 = hn::Set(d64, b.edge[0] + b.step_y[0] * r);
+    const auto e1 = hn::Set(d64, b.edge[1] + b.step_y[1] * r);
+    const auto e2 = hn::Set(d64, b.edge[2] + b.step_y[2] * r);
+    uint32_t outside = 0;
+    for (int v = 0; v < kEdgeVectors; ++v) {
+      const auto any =
+          hn::Or(hn::Or(hn::Add(e0, ramp[0][v]), hn::Add(e1, ramp[1][v])), hn::Add(e2, ramp[2][v]));
+      uint8_t bits[8] = {};
+      hn::StoreMaskBits(d64, hn::Lt(any, hn::Zero(d64)), bits);
+      outside |= uint32_t(bits[0]) << (v * kEdgeLanes);
     }
+    const uint32_t covered = b.columns & ~outside;
     if (covered) row(r, covered);
   }
 }
