@@ -44,6 +44,17 @@ void resolve_rect(const ResolveTarget& target, const PixelRect& rect) {
     for (int x = rect.x0; x < rect.x1; ++x) resolve_pixel(target, x, y);
 }
 
+// The output rows of a tile are a framebuffer row apart: a stride the hardware prefetchers do
+// not follow, so each row's lines would be fetched for writing one miss at a time. Asking for
+// them four rows ahead overlaps the misses (seed.json's resolve, background tiles included:
+// 0.68 -> 0.50 ms on 2 threads).
+void prefetch_row(const Framebuffer& out, size_t first, int pixels) {
+  for (int i = 0; i < pixels * 4; i += 64) {
+    __builtin_prefetch(&out.rgba8[first * 4 + i], 1);
+    __builtin_prefetch(reinterpret_cast<const char*>(&out.depth[first]) + i, 1);
+  }
+}
+
 void put_background(const BackgroundPixel& pixel, size_t o, Framebuffer& out) {
   std::memcpy(&out.rgba8[o * 4], pixel.rgba8, 4);
   out.depth[o] = pixel.depth;
@@ -70,13 +81,15 @@ void run_resolve_tile(const TileSamples& tile, const glm::vec3* linear, int ssaa
   if (ssaa != 1 || tile.samples != 1) return resolve_rect(target, rect);
   // One sample per output pixel: a pixel that sees nothing resolves to the background pixel,
   // which resolve_background computed by resolve_pixel itself.
-  for (int y = rect.y0; y < rect.y1; ++y)
+  for (int y = rect.y0; y < rect.y1; ++y) {
+    if (y + 4 < rect.y1) prefetch_row(out, size_t(y + 4) * out.width + rect.x0, rect.x1 - rect.x0);
     for (int x = rect.x0; x < rect.x1; ++x) {
       if (tile.ids[tile.pixel(x, y)] == kNoTriangle)
         put_background(background, size_t(y) * out.width + x, out);
       else
         resolve_pixel(target, x, y);
     }
+  }
 }
 
 void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& visibility, int ssaa,
@@ -109,6 +122,7 @@ void fill_background(const BackgroundPixel& pixel, const PixelRect& rect, Frameb
   for (int x = 0; x < width; ++x) std::memcpy(&row_rgba8[x * 4], pixel.rgba8, 4);
   for (int y = rect.y0; y < rect.y1; ++y) {
     const size_t row = size_t(y) * out.width;
+    if (y + 4 < rect.y1) prefetch_row(out, size_t(y + 4) * out.width + rect.x0, width);
     std::memcpy(&out.rgba8[(row + rect.x0) * 4], row_rgba8, size_t(width) * 4);
     std::fill_n(&out.depth[row + rect.x0], width, pixel.depth);
     if (!out.linear.empty())
