@@ -2,6 +2,8 @@
 // vertex, setup, bin and raster stages as the image, in a depth-only mode: one sample per texel,
 // no face culling (both sides of a surface cast), and a slope-scaled depth bias so that a lit
 // surface does not shadow itself.
+#include <algorithm>
+
 #include "parallel/parallel_for.h"
 #include "pipeline/stages.h"
 
@@ -21,6 +23,62 @@ FrameView shadow_face_view(const ShadowMap& map, const ShadowFace& face) {
   return view;
 }
 
+namespace {
+
+// A scene this small is drawn a face per worker: each face's vertex, setup and bin stages on
+// one core, whose cache then holds all that its raster reads, and every face's tiles in one
+// parallel raster pass. Larger scenes are drawn a face at a time by every worker, and keep one
+// face's geometry in memory, not six. (seed.json, 5k triangles: vertex, setup and bin of its
+// six faces took 0.74 ms on 2 threads a face at a time, against 0.84 ms of work in all.)
+constexpr size_t kFacesAtOnceTriangles = 16384;
+
+// The stages before the raster, for one face: into `work`, with `threads` workers.
+void prepare_face(const SceneData& scene, const RenderOptions& options, const ShadowMap& map,
+                  ShadowFace& face, int threads, ShadowWork& shared, ShadowFaceWork& work) {
+  const FrameView view = shadow_face_view(map, face);
+  run_vertex(scene, view, threads, work.vertices, work.sources);
+  run_setup(work.vertices, work.sources, view, threads, work.setup_chunks, work.triangles,
+            work.attributes);
+  run_bin(work.triangles, view, threads, work.bins);
+  work.alpha = make_shading_data(scene, work.vertices, work.sources, work.attributes,
+                                 shared.texture_views, view, options.filter, options.anisotropy);
+  // Drawn straight into the face's own storage (kept from the last frame), tile by tile; only
+  // tiles that some triangle touches are cleared and drawn (ShadowFace::tile_drawn).
+  static_assert(kShadowTile == kTileSize);
+  face.tiles_x = work.bins.tiles_x;
+  face.depth.resize(work.bins.triangles.size() * kTilePixels);
+  face.tile_drawn.resize(work.bins.triangles.size());
+  for (size_t tile = 0; tile < work.bins.triangles.size(); ++tile)
+    face.tile_drawn[tile] = !work.bins.triangles[tile].empty();
+}
+
+// Appends the drawn tiles of `face` (drawn as work.faces[index]).
+void list_drawn_tiles(const ShadowFace& face, int index, ShadowWork& work) {
+  for (size_t tile = 0; tile < face.tile_drawn.size(); ++tile)
+    if (face.tile_drawn[tile]) work.drawn_tiles.push_back({index, int(tile)});
+}
+
+// Rasterizes work.drawn_tiles, fullest bin first, so that no worker is left with a long tile
+// at the end; each tile is independent, so the order changes no texel.
+void raster_drawn_tiles(int threads, int size, ShadowWork& work, int first_face) {
+  std::sort(work.drawn_tiles.begin(), work.drawn_tiles.end(),
+            [&](const ShadowWork::DrawnTile& a, const ShadowWork::DrawnTile& b) {
+              const size_t na = work.faces[a.face].bins.triangles[a.tile].size();
+              const size_t nb = work.faces[b.face].bins.triangles[b.tile].size();
+              return na != nb ? na > nb : (a.face != b.face ? a.face < b.face : a.tile < b.tile);
+            });
+  parallel_for(int(work.drawn_tiles.size()), threads, [&](int i) {
+    const ShadowWork::DrawnTile drawn = work.drawn_tiles[i];
+    const ShadowFaceWork& face_work = work.faces[drawn.face];
+    ShadowFace& face = *work.face_list[size_t(first_face + drawn.face)];
+    run_raster_tile(drawn.tile, face_work.bins, face_work.triangles, face_work.alpha, size, size,
+                    tile_samples(drawn.tile, face.tiles_x, 1, nullptr,
+                                 &face.depth[size_t(drawn.tile) * kTilePixels]));
+  });
+}
+
+}  // namespace
+
 void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int threads,
                      ShadowWork& work, ShadowMapSet& set) {
   const int size = options.shadow_map_size;
@@ -29,35 +87,43 @@ void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int t
   glm::vec3 lo, hi;
   scene.world_bounds(lo, hi);
   set.maps.resize(scene.lights.size());
+  work.face_list.clear();
+  work.face_maps.clear();
   for (size_t l = 0; l < scene.lights.size(); ++l) {
     ShadowMap& map = set.maps[l];
     plan_shadow_map(scene.lights[l], size, lo, hi, map);
     for (ShadowFace& face : map.faces) {
-      const FrameView view = shadow_face_view(map, face);
-      run_vertex(scene, view, threads, work.vertices, work.sources);
-      run_setup(work.vertices, work.sources, view, threads, work.setup_chunks, work.triangles,
-                work.attributes);
-      run_bin(work.triangles, view, threads, work.bins);
-      const ShadingData alpha =
-          make_shading_data(scene, work.vertices, work.sources, work.attributes, work.texture_views,
-                            view, options.filter, options.anisotropy);
-      // Draw straight into the face's own storage (kept from the last frame), tile by tile.
-      static_assert(kShadowTile == kTileSize);
-      face.tiles_x = work.bins.tiles_x;
-      face.depth.resize(work.bins.triangles.size() * kTilePixels);
-      // Only tiles that some triangle touches are cleared and drawn (ShadowFace::tile_drawn).
-      face.tile_drawn.resize(work.bins.triangles.size());
+      work.face_list.push_back(&face);
+      work.face_maps.push_back(&map);
+    }
+  }
+  const int faces = int(work.face_list.size());
+  if (scene.triangle_count() <= kFacesAtOnceTriangles) {
+    if (int(work.faces.size()) < faces) work.faces.resize(faces);
+    // The costliest faces first, judged by the triangles each had last frame: the faces of one
+    // light differ tenfold (seed.json: 0.42 ms for the face the model fills, 0.01 for empty
+    // ones), and a costly face taken last would leave the other workers idle.
+    work.face_order.resize(faces);
+    for (int f = 0; f < faces; ++f) work.face_order[f] = f;
+    std::sort(work.face_order.begin(), work.face_order.end(), [&](int a, int b) {
+      const size_t na = work.faces[a].triangles.size(), nb = work.faces[b].triangles.size();
+      return na != nb ? na > nb : a < b;
+    });
+    parallel_for(faces, threads, [&](int i) {
+      const int f = work.face_order[i];
+      prepare_face(scene, options, *work.face_maps[f], *work.face_list[f], 1, work, work.faces[f]);
+    });
+    work.drawn_tiles.clear();
+    for (int f = 0; f < faces; ++f) list_drawn_tiles(*work.face_list[f], f, work);
+    raster_drawn_tiles(threads, size, work, 0);
+  } else {
+    if (work.faces.empty()) work.faces.resize(1);
+    for (int f = 0; f < faces; ++f) {
+      prepare_face(scene, options, *work.face_maps[f], *work.face_list[f], threads, work,
+                   work.faces[0]);
       work.drawn_tiles.clear();
-      for (size_t tile = 0; tile < work.bins.triangles.size(); ++tile) {
-        face.tile_drawn[tile] = !work.bins.triangles[tile].empty();
-        if (face.tile_drawn[tile]) work.drawn_tiles.push_back(int(tile));
-      }
-      parallel_for(int(work.drawn_tiles.size()), threads, [&](int i) {
-        const int tile = work.drawn_tiles[i];
-        run_raster_tile(
-            tile, work.bins, work.triangles, alpha, size, size,
-            tile_samples(tile, face.tiles_x, 1, nullptr, &face.depth[size_t(tile) * kTilePixels]));
-      });
+      list_drawn_tiles(*work.face_list[f], 0, work);
+      raster_drawn_tiles(threads, size, work, f);
     }
   }
   set.refresh_views();

@@ -94,14 +94,24 @@ void run_shade_tile(const ShadeInputs& in, int width, int height, const TileSamp
                     glm::vec3* linear);
 // shadow.cpp: draws the depth of every face of every light's shadow map with the stages above
 // (depth only, no face culling, slope-scaled bias). `work` is scratch reused between frames.
-struct ShadowWork {
+struct ShadowFaceWork {
   VertexBuffer vertices;
   std::vector<SourceTriangle> sources;
   SetupChunks setup_chunks;
   std::vector<TriangleSetup> triangles;
   std::vector<TriangleAttributes> attributes;
   TileBins bins;
-  std::vector<int> drawn_tiles;
+  ShadingData alpha;  // what the masked raster path samples, into the vectors above
+};
+struct ShadowWork {
+  std::vector<ShadowFaceWork> faces;  // every face's, or one reused face after face
+  struct DrawnTile {
+    int face, tile;  // index into `faces`' order of drawing, and tile of that face
+  };
+  std::vector<DrawnTile> drawn_tiles;
+  std::vector<ShadowFace*> face_list;  // every face of every map, in order
+  std::vector<const ShadowMap*> face_maps;
+  std::vector<int> face_order;  // the order faces are prepared in, costliest first
   std::vector<TextureView> texture_views;
 };
 // The view a shadow face is drawn with: depth only, one sample per texel, no face culling, and
