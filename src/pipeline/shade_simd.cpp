@@ -156,7 +156,7 @@ HWY_INLINE VF shadow_visibility_simd(DF df, const ShadowMapView& map, V3 p, V3 n
     const V3 d = splat(df, map.light_position) - p;
     const VF distance = hn::Sqrt(dot(d, d));
     moved = hn::And(moved, hn::Gt(distance, hn::Zero(df)));
-    l = d / distance;
+    l = d * (hn::Set(df, 1.0f) / distance);
     texel = texel * distance;
   }
   const VF cos_angle = hn::Min(hn::Max(dot(n, l), hn::Set(df, -1.0f)), hn::Set(df, 1.0f));
@@ -293,10 +293,10 @@ void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const 
 
     // interpolate_pixel: λ_k = E_k / (2·area), clamped onto the triangle and normalised, then
     // b/w and 1/w.
-    const VF area2 = hn::Load(df, staged.area2);
+    const VF inv_area2 = hn::Set(df, 1.0f) / hn::Load(df, staged.area2);
     VF l[3], sum = hn::Zero(df);
     for (int k = 0; k < 3; ++k) {
-      l[k] = hn::Max(hn::Load(df, staged.edge[k]) / area2, hn::Zero(df));
+      l[k] = hn::Max(hn::Load(df, staged.edge[k]) * inv_area2, hn::Zero(df));
       sum = sum + l[k];
     }
     const VF inv_sum = hn::Set(df, 1.0f) / sum;
@@ -344,17 +344,17 @@ void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const 
 
     // The surface frame: unit normal (towards the viewer for back faces) and unit v.
     const VF length = hn::Sqrt(dot(normal, normal));
-    normal = select(hn::Gt(length, hn::Zero(df)), normal / length,
+    normal = select(hn::Gt(length, hn::Zero(df)), normal * (hn::Set(df, 1.0f) / length),
                     splat(df, glm::vec3(0.0f, 1.0f, 0.0f)));
     normal = normal * hn::Load(df, staged.facing);
     const V3 to_eye_unnormalised = splat(df, d.eye) - position;
     const VF eye_distance = hn::Sqrt(dot(to_eye_unnormalised, to_eye_unnormalised));
-    const V3 to_eye =
-        select(hn::Gt(eye_distance, hn::Zero(df)), to_eye_unnormalised / eye_distance, normal);
+    const V3 to_eye = select(hn::Gt(eye_distance, hn::Zero(df)),
+                             to_eye_unnormalised * (hn::Set(df, 1.0f) / eye_distance), normal);
 
     // shade_blinn_phong.
     V3 radiance = splat(df, material.ke) + splat(df, d.ambient) * albedo;
-    const V3 brdf_diffuse = albedo / hn::Set(df, kPi);
+    const V3 brdf_diffuse = albedo * hn::Set(df, 1.0f / kPi);
     for (int i = 0; i < d.light_count; ++i) {
       const Light& light = d.lights[i];
       V3 to_light, irradiance;
@@ -366,7 +366,7 @@ void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const 
         const V3 dl = splat(df, light.position) - position;
         const VF r2 = dot(dl, dl);
         reaches = hn::Gt(r2, hn::Zero(df));
-        to_light = dl / hn::Sqrt(r2);
+        to_light = dl * (hn::Set(df, 1.0f) / hn::Sqrt(r2));
         VF e = hn::Set(df, light.power) / (hn::Set(df, 4.0f * kPi) * r2);
         if (light.type == LightType::kSpot) {
           const VF x = dot({hn::Neg(to_light.x), hn::Neg(to_light.y), hn::Neg(to_light.z)},
@@ -399,7 +399,7 @@ void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const 
         const V3 h = to_light + to_eye;
         const VF h_length = hn::Sqrt(dot(h, h));
         const MF has_half = hn::Gt(h_length, hn::Zero(df));
-        const VF n_dot_h = hn::Max(hn::Zero(df), dot(normal, h / h_length));
+        const VF n_dot_h = hn::Max(hn::Zero(df), dot(normal, h * (hn::Set(df, 1.0f) / h_length)));
         const V3 lobe = splat(df, material.ks * specular_norm) * power(df, n_dot_h, material.ns);
         brdf = select(has_half, brdf + lobe, brdf);
       }

@@ -4,11 +4,12 @@
 //
 // It evaluates SPEC §4–5 as shade_triangle_at (shade_pixel.h) does — perspective-correct
 // barycentrics, interpolated position, normal and uv, the material's diffuse map, normalised
-// Blinn-Phong over every light and the 3×3 PCF shadow-map lookup — in the same order of
-// operations, but in float where the scalar path interpolates in double, so a pixel may differ
-// from it in the last bits of its linear colour. The scalar path stays the reference: it shades
-// what this path does not take (simd_shades false, one lane's texel coordinate or shadow tap
-// outside the cases below), and it is what the CUDA backend runs.
+// Blinn-Phong over every light and the 3×3 PCF shadow-map lookup — step for step, but in float
+// where the scalar path interpolates in double, multiplying by a reciprocal where it divides
+// each component (a vector division costs a dozen multiplies), and with exp(e·log x) for pow,
+// so a pixel may differ from it in the last bits of its linear colour. The scalar path stays the
+// reference: it shades what this path does not take (simd_shades false, one lane's texel coordinate
+// or shadow tap outside the cases below), and it is what the CUDA backend runs.
 #pragma once
 
 #include <cstdint>
