@@ -46,10 +46,16 @@ SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTria
                       const FrameView& view, int threads, SetupChunks& chunks,
                       std::vector<TriangleSetup>& out,
                       std::vector<TriangleAttributes>& attributes) {
+  const SetupParams params = setup_params(view);
+  if (threads <= 1) {
+    // One worker sets up straight into the frame's arrays: no chunks to join.
+    const SetupCounts counts =
+        setup_range(vertices, triangles, params, 0, uint32_t(triangles.size()), out, attributes);
+    return counts;
+  }
   constexpr uint32_t kChunk = 1024;
   const int count = int((triangles.size() + kChunk - 1) / kChunk);
   if (int(chunks.chunks.size()) < count) chunks.chunks.resize(count);
-  const SetupParams params = setup_params(view);
   parallel_for(count, threads, [&](int c) {
     uint32_t begin = uint32_t(c) * kChunk;
     uint32_t end = uint32_t(std::min<size_t>(triangles.size(), size_t(begin) + kChunk));
