@@ -30,6 +30,72 @@ ShadingData make_shading_data(const SceneData& scene, const VertexBuffer& vertic
   return d;
 }
 
+namespace {
+
+// Fragments queued for the SIMD path (shade_simd.h), then shaded a material at a time: fragment
+// f is pixel pixels[f] of the tile, seeing triangle ids[f], and its colour goes to
+// out[outputs[f]].
+template <int kCapacity>
+struct SimdFragments {
+  uint16_t pixels[kCapacity];
+  uint32_t ids[kCapacity], materials[kCapacity], outputs[kCapacity];
+  int count = 0;
+
+  void add(size_t pixel, uint32_t id, uint32_t material, size_t output) {
+    pixels[count] = uint16_t(pixel);
+    ids[count] = id;
+    materials[count] = material;
+    outputs[count++] = uint32_t(output);
+  }
+
+  void shade(const ShadeInputs& in, const ShadowMapView* maps, const TileSamples& tile,
+             glm::vec3* out) {
+    uint16_t batch_pixels[kCapacity];
+    uint32_t batch_ids[kCapacity], batch_outputs[kCapacity];
+    while (count > 0) {
+      // Take out the first fragment's material; the rest keep their order.
+      const uint32_t material = materials[0];
+      int batch = 0, rest = 0;
+      for (int f = 0; f < count; ++f) {
+        if (materials[f] == material) {
+          batch_pixels[batch] = pixels[f];
+          batch_ids[batch] = ids[f];
+          batch_outputs[batch++] = outputs[f];
+        } else {
+          pixels[rest] = pixels[f];
+          ids[rest] = ids[f];
+          outputs[rest] = outputs[f];
+          materials[rest++] = materials[f];
+        }
+      }
+      shade_fragments_simd(in.data, in.triangles->data(), maps, int(material), batch_pixels,
+                           batch_ids, batch_outputs, batch, tile.x0, tile.y0, out);
+      count = rest;
+    }
+  }
+};
+
+// simd_shades of the material of triangle `id`, asked once per run of one material.
+class SimdEligibility {
+ public:
+  explicit SimdEligibility(const ShadingData& d) : d_(d) {}
+  uint32_t material(uint32_t id) const { return d_.sources[d_.attributes[id].source].material; }
+  bool operator()(uint32_t material) {
+    if (material != last_material_) {
+      last_material_ = material;
+      last_ = simd_shades(d_, d_.materials[material]);
+    }
+    return last_;
+  }
+
+ private:
+  const ShadingData& d_;
+  uint32_t last_material_ = kNoTriangle;
+  bool last_ = false;
+};
+
+}  // namespace
+
 void run_shade_tile(const ShadeInputs& in, int width, int height, const TileSamples& tile,
                     glm::vec3* linear) {
   const int x1 = std::min(tile.x0 + kTileSize, width), y1 = std::min(tile.y0 + kTileSize, height);
@@ -37,70 +103,93 @@ void run_shade_tile(const ShadeInputs& in, int width, int height, const TileSamp
   auto visibility = [shadows](int light, glm::vec3 p, glm::vec3 n) {
     return shadows ? shadows->visibility(size_t(light), p, n) : 1.0f;
   };
-  auto shade_scalar = [&](int x, int y) {
-    const size_t pixel = tile.pixel(x, y);
-    linear[pixel] =
-        shade_visible_pixel(in.data, in.triangles->data(), &tile.ids[pixel * tile.samples],
-                            tile.samples, x, y, in.background, visibility);
-  };
-  // The SIMD path (shade_simd.h) takes one-sample pixels, with shadow maps or none.
+  const ShadingData& d = in.data;
+  const TriangleSetup* triangles = in.triangles->data();
+  // The SIMD path takes fragments of the materials it can shade, with shadow maps or none.
   const auto* maps = dynamic_cast<const ShadowMapSet*>(shadows);
-  if (tile.samples != 1 || (shadows && !maps)) {
+  if (shadows && !maps) {
     for (int y = tile.y0; y < y1; ++y)
-      for (int x = tile.x0; x < x1; ++x) shade_scalar(x, y);
+      for (int x = tile.x0; x < x1; ++x) {
+        const size_t pixel = tile.pixel(x, y);
+        linear[pixel] = shade_visible_pixel(d, triangles, &tile.ids[pixel * tile.samples],
+                                            tile.samples, x, y, in.background, visibility);
+      }
     return;
   }
-  // The tile's fragments whose material the SIMD path takes, then shaded a material at a time.
-  uint16_t pixels[kTilePixels];
-  uint32_t ids[kTilePixels], materials[kTilePixels];
-  int count = 0;
-  const ShadingData& d = in.data;
-  uint32_t last_material = kNoTriangle;  // simd_shades of the last material seen
-  bool last_simd = false;
-  for (int y = tile.y0; y < y1; ++y)
-    for (int x = tile.x0; x < x1; ++x) {
-      const size_t pixel = tile.pixel(x, y);
-      const uint32_t id = tile.ids[pixel];
-      // Most pixels of a tile on a silhouette see nothing: the background, as
-      // shade_visible_pixel would return it.
-      if (id == kNoTriangle) {
-        linear[pixel] = in.background;
-        continue;
-      }
-      const uint32_t material = d.sources[d.attributes[id].source].material;
-      if (material != last_material) {
-        last_material = material;
-        last_simd = simd_shades(d, d.materials[material]);
-      }
-      if (!last_simd) {
-        shade_scalar(x, y);
-        continue;
-      }
-      pixels[count] = uint16_t(pixel);
-      ids[count] = id;
-      materials[count] = material;
-      ++count;
-    }
   const ShadowMapView* views = maps ? maps->views.data() : nullptr;
-  while (count > 0) {
-    // Take out the first fragment's material; the rest keep their order.
-    const uint32_t material = materials[0];
-    uint16_t batch_pixels[kTilePixels];
-    uint32_t batch_ids[kTilePixels];
-    int batch = 0, rest = 0;
-    for (int f = 0; f < count; ++f) {
-      if (materials[f] == material) {
-        batch_pixels[batch] = pixels[f];
-        batch_ids[batch++] = ids[f];
-      } else {
-        pixels[rest] = pixels[f];
-        ids[rest] = ids[f];
-        materials[rest++] = materials[f];
+  SimdEligibility simd(d);
+
+  if (tile.samples == 1) {
+    // The whole tile's fragments at once, their colours straight into `linear`.
+    SimdFragments<kTilePixels> queue;
+    for (int y = tile.y0; y < y1; ++y)
+      for (int x = tile.x0; x < x1; ++x) {
+        const size_t pixel = tile.pixel(x, y);
+        const uint32_t id = tile.ids[pixel];
+        // Most pixels of a tile on a silhouette see nothing: the background, as
+        // shade_visible_pixel would return it.
+        if (id == kNoTriangle) {
+          linear[pixel] = in.background;
+        } else if (const uint32_t material = simd.material(id); simd(material)) {
+          queue.add(pixel, id, material, pixel);
+        } else {
+          linear[pixel] = shade_triangle_at(d, triangles[id], id, x, y, visibility);
+        }
       }
-    }
-    shade_fragments_simd(d, in.triangles->data(), views, int(material), batch_pixels, batch_ids,
-                         batch, tile.x0, tile.y0, linear);
-    count = rest;
+    queue.shade(in, views, tile, linear);
+    return;
+  }
+
+  // MSAA: a band of kBandRows rows at a time, each distinct triangle of a pixel shaded once into
+  // a colour slot, then each pixel's slots summed as shade_visible_pixel sums them: in the order
+  // of first appearance, weighted by their sample counts.
+  constexpr int kBandRows = 8;
+  constexpr int kBandSlots = kBandRows * kTileSize * 8;  // at most one slot per sample
+  glm::vec3 colours[kBandSlots];
+  uint8_t weights[kBandSlots];
+  int pixel_end[kBandRows * kTileSize];  // one past each pixel's last slot
+  for (int band = tile.y0; band < y1; band += kBandRows) {
+    const int band_end = std::min(band + kBandRows, y1);
+    SimdFragments<kBandSlots> queue;
+    int slots = 0, pixels = 0;
+    for (int y = band; y < band_end; ++y)
+      for (int x = tile.x0; x < x1; ++x) {
+        const size_t pixel = tile.pixel(x, y);
+        const uint32_t* ids = &tile.ids[pixel * tile.samples];
+        auto add_slot = [&](uint32_t id, int count) {
+          const int slot = slots++;
+          weights[slot] = uint8_t(count);
+          if (id == kNoTriangle) {
+            colours[slot] = in.background;
+          } else if (const uint32_t material = simd.material(id); simd(material)) {
+            queue.add(pixel, id, material, size_t(slot));
+          } else {
+            colours[slot] = shade_triangle_at(d, triangles[id], id, x, y, visibility);
+          }
+        };
+        // Most pixels see one triangle or nothing with all their samples: one slot, or none
+        // for the background (see below).
+        bool uniform = true;
+        for (int s = 1; s < tile.samples; ++s) uniform = uniform && ids[s] == ids[0];
+        if (!uniform)
+          for_each_distinct_id(ids, tile.samples, add_slot);
+        else if (ids[0] != kNoTriangle)
+          add_slot(ids[0], tile.samples);
+        pixel_end[pixels++] = slots;
+      }
+    queue.shade(in, views, tile, colours);
+    int slot = 0, p = 0;
+    for (int y = band; y < band_end; ++y)
+      for (int x = tile.x0; x < x1; ++x, ++p) {
+        // No slot: the background, which n samples of it average to exactly (n is 2, 4 or 8).
+        if (slot == pixel_end[p]) {
+          linear[tile.pixel(x, y)] = in.background;
+          continue;
+        }
+        glm::vec3 sum(0.0f);
+        for (; slot < pixel_end[p]; ++slot) sum += colours[slot] * float(weights[slot]);
+        linear[tile.pixel(x, y)] = sum / float(tile.samples);
+      }
   }
 }
 

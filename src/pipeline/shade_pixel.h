@@ -76,14 +76,10 @@ FACET_HD glm::vec3 shade_triangle_at(const ShadingData& d, const TriangleSetup& 
   return shade_blinn_phong(surface, d.lights, d.light_count, d.ambient, visibility);
 }
 
-// The MSAA average of SPEC §4 for a pixel whose samples hold the triangle ids `ids`: each distinct
-// triangle is shaded once, at the pixel centre, and weighted by its sample count; overdraw costs
-// nothing because only visible triangles are in the visibility buffer.
-template <typename Visibility>
-FACET_HD glm::vec3 shade_visible_pixel(const ShadingData& d, const TriangleSetup* triangles,
-                                       const uint32_t* ids, int samples, int x, int y,
-                                       glm::vec3 background, Visibility&& visibility) {
-  glm::vec3 sum(0.0f);
+// visit(id, count) for each distinct id among a pixel's `samples` sample ids (kNoTriangle
+// included), in the order of first appearance, with the number of samples that hold it.
+template <typename Visit>
+FACET_HD void for_each_distinct_id(const uint32_t* ids, int samples, Visit&& visit) {
   uint32_t done[8];
   int done_count = 0;
   for (int s = 0; s < samples; ++s) {
@@ -94,10 +90,23 @@ FACET_HD glm::vec3 shade_visible_pixel(const ShadingData& d, const TriangleSetup
     done[done_count++] = id;
     int count = 0;
     for (int r = s; r < samples; ++r) count += ids[r] == id;
+    visit(id, count);
+  }
+}
+
+// The MSAA average of SPEC §4 for a pixel whose samples hold the triangle ids `ids`: each distinct
+// triangle is shaded once, at the pixel centre, and weighted by its sample count; overdraw costs
+// nothing because only visible triangles are in the visibility buffer.
+template <typename Visibility>
+FACET_HD glm::vec3 shade_visible_pixel(const ShadingData& d, const TriangleSetup* triangles,
+                                       const uint32_t* ids, int samples, int x, int y,
+                                       glm::vec3 background, Visibility&& visibility) {
+  glm::vec3 sum(0.0f);
+  for_each_distinct_id(ids, samples, [&](uint32_t id, int count) {
     const glm::vec3 colour =
         id == kNoTriangle ? background : shade_triangle_at(d, triangles[id], id, x, y, visibility);
     sum += colour * float(count);
-  }
+  });
   return sum / float(samples);
 }
 

@@ -255,8 +255,8 @@ HWY_INLINE VF shadow_visibility_simd(DF df, const ShadowMapView& map, V3 p, V3 n
 }
 
 void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const ShadowMapView* maps,
-                    int material_index, const uint16_t* pixels, const uint32_t* ids, int count,
-                    int x0, int y0, glm::vec3* linear) {
+                    int material_index, const uint16_t* pixels, const uint32_t* ids,
+                    const uint32_t* outputs, int count, int x0, int y0, glm::vec3* out) {
   const DF df;
   const DI di;
   const int lanes = int(hn::Lanes(df));
@@ -267,7 +267,7 @@ void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const 
   const float specular_norm = (material.ns + 8.0f) / (8.0f * kPi);
   const bool has_specular = material.ks != glm::vec3(0.0f);
   Staged staged;
-  alignas(64) float out[3][kMaxLanes];
+  alignas(64) float colour[3][kMaxLanes];
   for (int first = 0; first < count; first += lanes) {
     // Scalar staging; a last, partial vector repeats its last fragment.
     for (int lane = 0; lane < lanes; ++lane) {
@@ -405,11 +405,11 @@ void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const 
       }
       radiance = select(active, radiance + irradiance * brdf * n_dot_l, radiance);
     }
-    hn::Store(radiance.x, df, out[0]);
-    hn::Store(radiance.y, df, out[1]);
-    hn::Store(radiance.z, df, out[2]);
+    hn::Store(radiance.x, df, colour[0]);
+    hn::Store(radiance.y, df, colour[1]);
+    hn::Store(radiance.z, df, colour[2]);
     for (int lane = 0; lane < lanes && first + lane < count; ++lane)
-      linear[pixels[first + lane]] = glm::vec3(out[0][lane], out[1][lane], out[2][lane]);
+      out[outputs[first + lane]] = glm::vec3(colour[0][lane], colour[1][lane], colour[2][lane]);
   }
 }
 
@@ -432,9 +432,10 @@ bool simd_shades(const ShadingData& d, const Material& material) {
 
 void shade_fragments_simd(const ShadingData& d, const TriangleSetup* triangles,
                           const ShadowMapView* maps, int material, const uint16_t* pixels,
-                          const uint32_t* ids, int count, int x0, int y0, glm::vec3* linear) {
+                          const uint32_t* ids, const uint32_t* outputs, int count, int x0, int y0,
+                          glm::vec3* out) {
   HWY_DYNAMIC_DISPATCH(ShadeFragments)
-  (d, triangles, maps, material, pixels, ids, count, x0, y0, linear);
+  (d, triangles, maps, material, pixels, ids, outputs, count, x0, y0, out);
 }
 
 }  // namespace facet

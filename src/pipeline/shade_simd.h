@@ -1,6 +1,7 @@
-// The shade stage's SIMD path: the fragments of one tile that see one triangle at their pixel
-// centre, shaded a vector of lanes at a time (16 on AVX-512) with Google Highway, compiled for
-// every x86 target it has and chosen at run time like the raster's blocks (depth_span.h).
+// The shade stage's SIMD path: fragments of one tile — a pixel centre and the triangle it is shaded
+// for, once per distinct triangle of the pixel's samples — shaded a vector of lanes at a time (16
+// on AVX-512) with Google Highway, compiled for every x86 target it has and chosen at run time like
+// the raster's blocks (depth_span.h).
 //
 // It evaluates SPEC §4–5 as shade_triangle_at (shade_pixel.h) does — perspective-correct
 // barycentrics, interpolated position, normal and uv, the material's diffuse map, normalised
@@ -24,11 +25,12 @@ namespace facet {
 bool simd_shades(const ShadingData& d, const Material& material);
 
 // Shades `count` fragments of the tile whose first pixel is (x0, y0), all of material
-// `material` (simd_shades true): fragment f is pixel pixels[f] of the tile (y · kTileSize + x)
-// and sees triangle ids[f]. Writes linear[pixels[f]]. `maps`: each light's shadow map, or null
-// when shadows are off.
+// `material` (simd_shades true), each at its pixel centre: fragment f is pixel pixels[f] of the
+// tile (y · kTileSize + x), sees triangle ids[f], and its colour goes to out[outputs[f]].
+// `maps`: each light's shadow map, or null when shadows are off.
 void shade_fragments_simd(const ShadingData& d, const TriangleSetup* triangles,
                           const ShadowMapView* maps, int material, const uint16_t* pixels,
-                          const uint32_t* ids, int count, int x0, int y0, glm::vec3* linear);
+                          const uint32_t* ids, const uint32_t* outputs, int count, int x0, int y0,
+                          glm::vec3* out);
 
 }  // namespace facet

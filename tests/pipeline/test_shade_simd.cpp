@@ -1,11 +1,12 @@
 // The shade stage's SIMD path (shade_simd.h) against the scalar shade_visible_pixel it stands in
 // for, pixel by pixel on whole frames: the real stages rasterize each tile, run_shade_tile shades
 // it (taking the SIMD path wherever simd_shades allows), and every covered pixel is shaded again
-// by the scalar reference. They differ only by float against double barycentrics, so nearly
-// every pixel agrees to 1e-4; a shadow tap whose stored depth lies within those last bits of the
-// lookup's may flip, which 1 pixel in 1000 is allowed.
+// by the scalar reference, with one sample per pixel and with MSAA. They differ only by float
+// against double barycentrics, so nearly every pixel agrees to 1e-4; a shadow tap whose stored
+// depth lies within those last bits of the lookup's may flip, which 1 pixel in 1000 is allowed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "pipeline/frame.h"
@@ -24,8 +25,9 @@ struct Comparison {
   double max_error = 0;  // over the others
 };
 
-Comparison compare_paths(const SceneData& scene, RenderOptions options) {
-  options.msaa = options.ssaa = 1;
+Comparison compare_paths(const SceneData& scene, RenderOptions options, int msaa = 1) {
+  options.msaa = msaa;
+  options.ssaa = 1;
   const FrameView view = camera_view(scene.camera, options);
   ShadowWork work;
   ShadowMapSet maps;
@@ -52,25 +54,27 @@ Comparison compare_paths(const SceneData& scene, RenderOptions options) {
   auto visibility = [shadows](int light, glm::vec3 p, glm::vec3 n) {
     return shadows ? shadows->visibility(size_t(light), p, n) : 1.0f;
   };
-  std::vector<uint32_t> ids(kTilePixels);
-  std::vector<float> depth(kTilePixels);
+  std::vector<uint32_t> ids(kTilePixels * msaa);
+  std::vector<float> depth(kTilePixels * msaa);
   std::vector<glm::vec3> linear(kTilePixels);
   Comparison result;
   for (int tile = 0; tile < bins.tiles_x * bins.tiles_y; ++tile) {
-    const TileSamples samples = tile_samples(tile, bins.tiles_x, 1, ids.data(), depth.data());
+    const TileSamples samples = tile_samples(tile, bins.tiles_x, msaa, ids.data(), depth.data());
     run_raster_tile(tile, bins, triangles, shading, view.width, view.height, samples);
     run_shade_tile(inputs, view.width, view.height, samples, linear.data());
     for (int y = samples.y0; y < std::min(samples.y0 + kTileSize, view.height); ++y)
       for (int x = samples.x0; x < std::min(samples.x0 + kTileSize, view.width); ++x) {
         const size_t p = samples.pixel(x, y);
-        const glm::vec3 expected = shade_visible_pixel(shading, triangles.data(), &ids[p], 1, x, y,
-                                                       background, visibility);
-        if (ids[p] == kNoTriangle) {
+        const uint32_t* pixel_ids = &ids[p * msaa];
+        const glm::vec3 expected = shade_visible_pixel(shading, triangles.data(), pixel_ids, msaa,
+                                                       x, y, background, visibility);
+        const uint32_t seen = *std::min_element(pixel_ids, pixel_ids + msaa);  // kNoTriangle: none
+        if (seen == kNoTriangle) {
           EXPECT_EQ(linear[p], expected);
           continue;
         }
         ++result.compared;
-        const Material& m = scene.materials[sources[attributes[ids[p]].source].material];
+        const Material& m = scene.materials[sources[attributes[seen].source].material];
         result.simd += simd_shades(shading, m);
         double error = 0;
         for (int c = 0; c < 3; ++c)
@@ -159,6 +163,10 @@ TEST(ShadeSimd, AgreesWithTheScalarPathForEveryLightType) {
     options.shadows = ShadowMode::kOff;
     expect_agreement(compare_paths(*scene, options), 20000);
   }
+  // MSAA: each distinct triangle of a pixel shaded once at its centre, the pixel their average.
+  RenderOptions options = scene->options;
+  options.filter = TextureFilter::kBilinear;
+  for (int msaa : {2, 4, 8}) expect_agreement(compare_paths(*scene, options, msaa), 20000);
 }
 
 // The seed's own scene: a real textured model and floor under a point light's cube map.
@@ -167,6 +175,7 @@ TEST(ShadeSimd, AgreesWithTheScalarPathOnTheSeedScene) {
   std::unique_ptr<SceneData> scene =
       load_scene_file(test::shared_path("scenes/seed.json"), LoadOptions{});
   expect_agreement(compare_paths(*scene, scene->options), 50000);
+  expect_agreement(compare_paths(*scene, scene->options, 4), 50000);
 }
 
 }  // namespace
