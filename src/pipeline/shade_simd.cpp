@@ -61,6 +61,8 @@ HWY_INLINE VF power(DF df, VF x, float e) {
 // What the scalar staging loop reads per lane: the barycentric inputs and vertex indices.
 struct alignas(64) Staged {
   float edge[3][kMaxLanes];     // E_k at the pixel centre (exact in int64, then rounded)
+  float edge_dx[3][kMaxLanes];  // ∂E_k per pixel step in x and y (TriangleSetup a, b · 256)
+  float edge_dy[3][kMaxLanes];
   float area2[kMaxLanes];       // 2·area, in the same subpixel² units
   float inv_w[3][kMaxLanes];    // 1/w of the piece's vertices
   float bary[3][3][kMaxLanes];  // the piece's vertices in the source triangle
@@ -137,6 +139,45 @@ HWY_INLINE V3 sample_rgb(DF df, const TextureLevelView& level, TextureFilter fil
     rgb[c] = bottom * by + top * ay;
   }
   return {rgb[0], rgb[1], rgb[2]};
+}
+
+// sample_trilinear at λ = texture_lod: GL_LINEAR on level 0 where λ ≤ 0 (or NaN), else the
+// bilinear samples of the two levels around λ (clamped to the chain) mixed by its fraction.
+// Lanes may sit on different levels: each level the vector needs is sampled for all lanes and
+// kept where it is a lane's lower or upper level. Lanes too far for sample_rgb set `far`.
+HWY_INLINE V3 sample_trilinear_rgb(DF df, const TextureView& texture, VF u, VF v, V3 uv_dx,
+                                   V3 uv_dy, MF& far) {
+  const DI di;
+  const VF w = hn::Set(df, float(texture.levels[0].width));
+  const VF h = hn::Set(df, float(texture.levels[0].height));
+  auto length = [&](V3 g) {
+    const VF x = g.x * w, y = g.y * h;
+    return hn::Sqrt(x * x + y * y);
+  };
+  const VF lod = hn::Log2(df, hn::Max(length(uv_dx), length(uv_dy)));
+  const MF minified = hn::Gt(lod, hn::Zero(df));  // false for NaN
+  const int last = texture.level_count - 1;
+  const VF clamped = hn::IfThenElseZero(minified, hn::Min(lod, hn::Set(df, float(last))));
+  const VF lower_f = hn::Floor(clamped);
+  const VF t = clamped - lower_f;
+  const VI lower = hn::ConvertTo(di, lower_f);
+  const VI upper = hn::Min(hn::Add(lower, hn::Set(di, 1)), hn::Set(di, last));
+  const int first_level = hn::GetLane(hn::MinOfLanes(di, lower));
+  const int last_level = hn::GetLane(hn::MaxOfLanes(di, upper));
+  V3 a{}, b{};
+  far = hn::FirstN(df, 0);
+  for (int level = first_level; level <= last_level; ++level) {
+    const MF is_lower = hn::RebindMask(df, hn::Eq(lower, hn::Set(di, level)));
+    const MF is_upper = hn::RebindMask(df, hn::Eq(upper, hn::Set(di, level)));
+    MF level_far;
+    const V3 rgb = sample_rgb(df, texture.levels[level], TextureFilter::kBilinear, u, v, level_far);
+    far = hn::Or(far, hn::And(hn::Or(is_lower, is_upper), level_far));
+    a = select(is_lower, rgb, a);
+    b = select(is_upper, rgb, b);
+  }
+  // glm::mix(a, b, t) = a·(1 − t) + b·t; t = 0 takes a alone, as sample_trilinear does.
+  const V3 mixed = a * (hn::Set(df, 1.0f) - t) + b * t;
+  return select(hn::Eq(t, hn::Zero(df)), a, mixed);
 }
 
 // V of one light's shadow map at the points p with unit normals n, as ShadowMapSet::visibility
@@ -284,6 +325,8 @@ void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const 
       for (int k = 0; k < 3; ++k) {
         staged.edge[k][lane] =
             float(int64_t(t.a[k]) * px + int64_t(t.b[k]) * py + edge_constant(t, k));
+        staged.edge_dx[k][lane] = float(t.a[k]) * kSubpixelScale;
+        staged.edge_dy[k][lane] = float(t.b[k]) * kSubpixelScale;
         staged.inv_w[k][lane] = a.inv_w[k];
         for (int c = 0; c < 3; ++c) staged.bary[k][c][lane] = a.source_bary[k][c];
         staged.vertex[k][lane] = int32_t(source.v[k]);
@@ -308,6 +351,30 @@ void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const 
     }
     const VF inv_den = hn::Set(df, 1.0f) / den;
     const VF b[3] = {num[0] * inv_den, num[1] * inv_den, num[2] * inv_den};
+    // Their derivatives per pixel, by the quotient rule, for the texture LOD.
+    VF db_dx[3] = {hn::Zero(df), hn::Zero(df), hn::Zero(df)},
+       db_dy[3] = {db_dx[0], db_dx[1], db_dx[2]};
+    if (filter_uses_lod(d.filter)) {
+      VF num_dx[3] = {hn::Zero(df), hn::Zero(df), hn::Zero(df)}, den_dx = hn::Zero(df);
+      VF num_dy[3] = {hn::Zero(df), hn::Zero(df), hn::Zero(df)}, den_dy = hn::Zero(df);
+      for (int k = 0; k < 3; ++k) {
+        const VF dl_dx = hn::Load(df, staged.edge_dx[k]) * inv_area2;
+        const VF dl_dy = hn::Load(df, staged.edge_dy[k]) * inv_area2;
+        const VF inv_w = hn::Load(df, staged.inv_w[k]);
+        for (int c = 0; c < 3; ++c) {
+          const VF bw = hn::Load(df, staged.bary[k][c]) * inv_w;
+          num_dx[c] = num_dx[c] + dl_dx * bw;
+          num_dy[c] = num_dy[c] + dl_dy * bw;
+        }
+        den_dx = den_dx + dl_dx * inv_w;
+        den_dy = den_dy + dl_dy * inv_w;
+      }
+      const VF inv_den2 = inv_den * inv_den;
+      for (int c = 0; c < 3; ++c) {
+        db_dx[c] = (num_dx[c] * den - num[c] * den_dx) * inv_den2;
+        db_dy[c] = (num_dy[c] * den - num[c] * den_dy) * inv_den2;
+      }
+    }
     const VI vertex[3] = {hn::Load(di, staged.vertex[0]), hn::Load(di, staged.vertex[1]),
                           hn::Load(di, staged.vertex[2])};
     const V3 position = interpolate(df, world, 3, vertex, b);
@@ -319,20 +386,34 @@ void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const 
     if (material.map_kd >= 0) {
       const TextureView& texture = d.textures[material.map_kd];
       MF far;
-      V3 rgb = sample_rgb(df, texture.levels[0], d.filter, uv.x, uv.y, far);
+      V3 uv_dx{}, uv_dy{};
+      V3 rgb;
+      if (filter_uses_lod(d.filter)) {
+        uv_dx = interpolate(df, uvs, 2, vertex, db_dx);
+        uv_dy = interpolate(df, uvs, 2, vertex, db_dy);
+        rgb = sample_trilinear_rgb(df, texture, uv.x, uv.y, uv_dx, uv_dy, far);
+      } else {
+        rgb = sample_rgb(df, texture.levels[0], d.filter, uv.x, uv.y, far);
+      }
       if (!hn::AllFalse(df, far)) {
         alignas(64) float u[kMaxLanes], v[kMaxLanes], r[kMaxLanes], g[kMaxLanes], bl[kMaxLanes];
+        alignas(64) float dudx[kMaxLanes], dvdx[kMaxLanes], dudy[kMaxLanes], dvdy[kMaxLanes];
         alignas(64) int32_t take[kMaxLanes];
         hn::Store(uv.x, df, u);
         hn::Store(uv.y, df, v);
+        hn::Store(uv_dx.x, df, dudx);
+        hn::Store(uv_dx.y, df, dvdx);
+        hn::Store(uv_dy.x, df, dudy);
+        hn::Store(uv_dy.y, df, dvdy);
         hn::Store(rgb.x, df, r);
         hn::Store(rgb.y, df, g);
         hn::Store(rgb.z, df, bl);
         hn::Store(hn::VecFromMask(di, hn::RebindMask(di, far)), di, take);
         for (int lane = 0; lane < lanes; ++lane) {
           if (!take[lane]) continue;
+          const UvGradient gradient{{dudx[lane], dvdx[lane]}, {dudy[lane], dvdy[lane]}};
           const glm::vec4 texel =
-              sample_texture(texture, glm::vec2(u[lane], v[lane]), UvGradient{}, d.filter, 1);
+              sample_texture(texture, glm::vec2(u[lane], v[lane]), gradient, d.filter, 1);
           r[lane] = texel.r;
           g[lane] = texel.g;
           bl[lane] = texel.b;
@@ -424,7 +505,7 @@ HWY_EXPORT(ShadeFragments);
 
 bool simd_shades(const ShadingData& d, const Material& material) {
   if (material.map_normal >= 0 || material.map_ks >= 0 || material.map_ke >= 0) return false;
-  if (d.filter != TextureFilter::kNearest && d.filter != TextureFilter::kBilinear) return false;
+  if (d.filter == TextureFilter::kAnisotropic) return false;
   if (material.map_kd < 0) return true;
   const TextureLevelView& level = d.textures[material.map_kd].levels[0];
   return int64_t(level.width) * level.height * 4 < (int64_t(1) << 31);

@@ -4,11 +4,12 @@
 // the raster's blocks (depth_span.h).
 //
 // It evaluates SPEC §4–5 as shade_triangle_at (shade_pixel.h) does — perspective-correct
-// barycentrics, interpolated position, normal and uv, the material's diffuse map, normalised
-// Blinn-Phong over every light and the 3×3 PCF shadow-map lookup — step for step, but in float
-// where the scalar path interpolates in double, multiplying by a reciprocal where it divides
-// each component (a vector division costs a dozen multiplies), and with exp(e·log x) for pow,
-// so a pixel may differ from it in the last bits of its linear colour. The scalar path stays the
+// barycentrics (and their derivatives, for the LOD), interpolated position, normal and uv, the
+// material's diffuse map, normalised Blinn-Phong over every light and the 3×3 PCF shadow-map
+// lookup — step for step, but in float where the scalar path interpolates in double,
+// multiplying by a reciprocal where it divides each component (a vector division costs a dozen
+// multiplies), and with exp(e·log x) for pow and Highway's log2 for the LOD, so a pixel may
+// differ from it in the last bits of its linear colour. The scalar path stays the
 // reference: it shades what this path does not take (simd_shades false, one lane's texel coordinate
 // or shadow tap outside the cases below), and it is what the CUDA backend runs.
 #pragma once
@@ -21,7 +22,8 @@
 namespace facet {
 
 // Whether fragments of `material` can take the SIMD path: no normal, specular or emission map,
-// a nearest or bilinear filter (no LOD), and a diffuse map small enough for 32-bit lane indices.
+// a nearest, bilinear or trilinear filter (not anisotropic), and a diffuse map small enough for
+// 32-bit lane indices.
 bool simd_shades(const ShadingData& d, const Material& material);
 
 // Shades `count` fragments of the tile whose first pixel is (x0, y0), all of material

@@ -114,7 +114,7 @@ void write_texture(const std::string& path, int w, int h) {
   out.write(reinterpret_cast<const char*>(header), sizeof header);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      const bool check = ((x / 3) + (y / 2)) % 2 == 0;
+      const bool check = ((x / 5) + (y / 3)) % 2 == 0;
       const unsigned char bgr[3] = {(unsigned char)(check ? 40 : 220), (unsigned char)(y * 255 / h),
                                     (unsigned char)(x * 255 / w)};
       out.write(reinterpret_cast<const char*>(bgr), 3);
@@ -130,10 +130,12 @@ void expect_agreement(const Comparison& c, int min_pixels) {
 }
 
 // Every light type (point, smooth and hard-edged spot, directional) with shadow maps, back faces
-// (cull none), a specular and a matte material, nearest and bilinear diffuse maps from a file.
+// (cull none), a specular and a matte material, a diffuse map from a file under every filter the
+// SIMD path takes (nearest, bilinear, trilinear: the map is minified, λ about 1 to 3), with one
+// sample and with MSAA.
 TEST(ShadeSimd, AgreesWithTheScalarPathForEveryLightType) {
   const std::string dir = test::scratch_dir("shade_simd");
-  write_texture(dir + "/ramp.tga", 37, 23);  // not powers of two: the wrap divides
+  write_texture(dir + "/ramp.tga", 613, 389);  // not powers of two: the wrap divides
   std::ofstream(dir + "/scene.json") << R"({
     "camera": {"position": [3, 5, 7], "look_at": [0, 0.5, 0], "up": [0, 1, 0], "fov_y": 50},
     "image": {"width": 256, "height": 192},
@@ -156,7 +158,8 @@ TEST(ShadeSimd, AgreesWithTheScalarPathForEveryLightType) {
       {"primitive": "plane", "size": [1.5, 1.5], "translate": [1.5, 1.2, -1], "rotate": [70, 0, 0],
        "material": {"kd": [0.9, 0.9, 0.2], "ks": [0.2, 0.2, 0.2], "ns": 10}}]})";
   std::unique_ptr<SceneData> scene = load_scene_file(dir + "/scene.json", LoadOptions{});
-  for (TextureFilter filter : {TextureFilter::kBilinear, TextureFilter::kNearest}) {
+  for (TextureFilter filter :
+       {TextureFilter::kBilinear, TextureFilter::kNearest, TextureFilter::kTrilinear}) {
     RenderOptions options = scene->options;
     options.filter = filter;
     expect_agreement(compare_paths(*scene, options), 20000);
@@ -165,8 +168,10 @@ TEST(ShadeSimd, AgreesWithTheScalarPathForEveryLightType) {
   }
   // MSAA: each distinct triangle of a pixel shaded once at its centre, the pixel their average.
   RenderOptions options = scene->options;
-  options.filter = TextureFilter::kBilinear;
-  for (int msaa : {2, 4, 8}) expect_agreement(compare_paths(*scene, options, msaa), 20000);
+  for (TextureFilter filter : {TextureFilter::kBilinear, TextureFilter::kTrilinear}) {
+    options.filter = filter;
+    for (int msaa : {2, 4, 8}) expect_agreement(compare_paths(*scene, options, msaa), 20000);
+  }
 }
 
 // The seed's own scene: a real textured model and floor under a point light's cube map.
@@ -176,6 +181,9 @@ TEST(ShadeSimd, AgreesWithTheScalarPathOnTheSeedScene) {
       load_scene_file(test::shared_path("scenes/seed.json"), LoadOptions{});
   expect_agreement(compare_paths(*scene, scene->options), 50000);
   expect_agreement(compare_paths(*scene, scene->options, 4), 50000);
+  RenderOptions trilinear = scene->options;
+  trilinear.filter = TextureFilter::kTrilinear;
+  expect_agreement(compare_paths(*scene, trilinear, 4), 50000);
 }
 
 }  // namespace
