@@ -89,40 +89,38 @@ HWY_INLINE void for_each_covered_row(const DepthBlock& b, Row&& row) {
   }
 }
 
-void DepthTestBlock(const DepthBlock& b, float* HWY_RESTRICT depths, uint32_t* HWY_RESTRICT ids,
-                    size_t stride, uint32_t id) {
+// The block's depth test: nearer covered pixels take z, and with kIds the id too.
+template <bool kIds>
+HWY_INLINE void depth_block(const DepthBlock& b, float* HWY_RESTRICT depths,
+                            uint32_t* HWY_RESTRICT ids, size_t stride, uint32_t id) {
   const BlockRow df;
   const hn::RebindToUnsigned<decltype(df)> du;
   alignas(64) float slopes[8];
   column_slopes(df, b, slopes);
   for_each_covered_row(b, [&](int r, uint32_t covered) {
     float* row_depths = depths + r * stride;
-    uint32_t* row_ids = ids + r * stride;
     for (int j = 0; j < 8; j += int(hn::Lanes(df))) {
       const auto z = block_depth(df, b, slopes, r, j);
       const auto d = hn::LoadU(df, row_depths + j);
       const auto nearer = hn::And(covered_lanes(df, covered, j), hn::Lt(z, d));
       hn::StoreU(hn::IfThenElse(nearer, z, d), df, row_depths + j);
-      const auto old_ids = hn::LoadU(du, row_ids + j);
-      hn::StoreU(hn::IfThenElse(hn::RebindMask(du, nearer), hn::Set(du, id), old_ids), du,
-                 row_ids + j);
+      if constexpr (kIds) {
+        uint32_t* row_ids = ids + r * stride + j;
+        hn::StoreU(
+            hn::IfThenElse(hn::RebindMask(du, nearer), hn::Set(du, id), hn::LoadU(du, row_ids)), du,
+            row_ids);
+      }
     }
   });
 }
 
+void DepthTestBlock(const DepthBlock& b, float* HWY_RESTRICT depths, uint32_t* HWY_RESTRICT ids,
+                    size_t stride, uint32_t id) {
+  depth_block<true>(b, depths, ids, stride, id);
+}
+
 void DepthMinBlock(const DepthBlock& b, float* HWY_RESTRICT depths, size_t stride) {
-  const BlockRow df;
-  alignas(64) float slopes[8];
-  column_slopes(df, b, slopes);
-  for_each_covered_row(b, [&](int r, uint32_t covered) {
-    float* row_depths = depths + r * stride;
-    for (int j = 0; j < 8; j += int(hn::Lanes(df))) {
-      const auto z = block_depth(df, b, slopes, r, j);
-      const auto d = hn::LoadU(df, row_depths + j);
-      const auto nearer = hn::And(covered_lanes(df, covered, j), hn::Lt(z, d));
-      hn::StoreU(hn::IfThenElse(nearer, z, d), df, row_depths + j);
-    }
-  });
+  depth_block<false>(b, depths, nullptr, stride, 0);
 }
 
 const char* TargetName() {
