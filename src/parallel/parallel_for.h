@@ -10,11 +10,12 @@
 // parallel_for issued while another is running (from a second render thread, or from inside a
 // work item) runs on its caller alone: the same results, no deadlock.
 //
-// A frame is some thirty short jobs (each shadow face is four), microseconds apart. Waking a
-// thread blocked on a condition variable costs tens of microseconds on a virtual machine, more
-// than many of these jobs take, so a worker that finishes spins for kSpin before it sleeps, and
-// the caller spins the same while its helpers finish: between the jobs of one frame nobody
-// sleeps, and an idle pool (between frames of a viewer, after a render) sleeps after kSpin.
+// A frame is a few dozen short jobs (vertex, setup, bin, tiles; per shadow face too),
+// microseconds apart. Waking a thread blocked on a condition variable costs tens of
+// microseconds on a virtual machine, more than many of these jobs take, so a worker that
+// finishes spins for kSpin before it sleeps, and the caller spins the same while its helpers
+// finish: between the jobs of one frame nobody sleeps, and an idle pool (between frames of a
+// viewer, after a render) sleeps after kSpin.
 #pragma once
 
 #include <algorithm>

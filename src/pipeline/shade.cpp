@@ -1,5 +1,9 @@
-// Shade stage: one tile's TileSamples → the linear colour of each of its pixels, by
-// shade_visible_pixel (pipeline/shade_pixel.h, shared with the CUDA backend).
+// Shade stage: one tile's TileSamples → the linear colour of each of its pixels. Each distinct
+// triangle of a pixel is a fragment shaded at the pixel centre: a vector at a time by the SIMD
+// path (shade_simd.h) where its material allows, else by shade_triangle_at (shade_pixel.h, the
+// reference, shared with the CUDA backend); the pixel is their average as shade_visible_pixel
+// defines it. The fragment queues live on the stack (about 150 KB with MSAA), so steady-state
+// frames allocate nothing.
 #include <algorithm>
 
 #include "pipeline/shade_simd.h"
@@ -17,6 +21,7 @@ ShadingData make_shading_data(const SceneData& scene, const VertexBuffer& vertic
   d.normal = vertices.normal.data();
   d.tangent = vertices.tangent.data();
   d.uv = vertices.uv.data();
+  d.vertex_count = vertices.uv.size();
   d.sources = sources.data();
   d.attributes = attributes.data();
   d.materials = scene.materials.data();

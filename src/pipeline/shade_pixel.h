@@ -18,6 +18,7 @@ struct ShadingData {
   const glm::vec3* normal = nullptr;   // VertexBuffer::normal
   const glm::vec4* tangent = nullptr;  // VertexBuffer::tangent
   const glm::vec2* uv = nullptr;       // VertexBuffer::uv
+  size_t vertex_count = 0;
   const SourceTriangle* sources = nullptr;
   const TriangleAttributes* attributes = nullptr;  // by TriangleSetup index
   const Material* materials = nullptr;

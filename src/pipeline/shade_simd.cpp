@@ -307,6 +307,7 @@ void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const 
   const float* uvs = &d.uv[0].x;
   const float specular_norm = (material.ns + 8.0f) / (8.0f * kPi);
   const bool has_specular = material.ks != glm::vec3(0.0f);
+  const bool lod = filter_uses_lod(d.filter);
   Staged staged;
   alignas(64) float colour[3][kMaxLanes];
   for (int first = 0; first < count; first += lanes) {
@@ -354,7 +355,7 @@ void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const 
     // Their derivatives per pixel, by the quotient rule, for the texture LOD.
     VF db_dx[3] = {hn::Zero(df), hn::Zero(df), hn::Zero(df)},
        db_dy[3] = {db_dx[0], db_dx[1], db_dx[2]};
-    if (filter_uses_lod(d.filter)) {
+    if (lod) {
       VF num_dx[3] = {hn::Zero(df), hn::Zero(df), hn::Zero(df)}, den_dx = hn::Zero(df);
       VF num_dy[3] = {hn::Zero(df), hn::Zero(df), hn::Zero(df)}, den_dy = hn::Zero(df);
       for (int k = 0; k < 3; ++k) {
@@ -388,7 +389,7 @@ void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const 
       MF far;
       V3 uv_dx{}, uv_dy{};
       V3 rgb;
-      if (filter_uses_lod(d.filter)) {
+      if (lod) {
         uv_dx = interpolate(df, uvs, 2, vertex, db_dx);
         uv_dy = interpolate(df, uvs, 2, vertex, db_dy);
         rgb = sample_trilinear_rgb(df, texture, uv.x, uv.y, uv_dx, uv_dy, far);
@@ -504,6 +505,8 @@ namespace facet {
 HWY_EXPORT(ShadeFragments);
 
 bool simd_shades(const ShadingData& d, const Material& material) {
+  // Lanes gather vertex attributes by 32-bit index (vertex · 3 + component).
+  if (d.vertex_count >= (size_t(1) << 29)) return false;
   if (material.map_normal >= 0 || material.map_ks >= 0 || material.map_ke >= 0) return false;
   if (d.filter == TextureFilter::kAnisotropic) return false;
   if (material.map_kd < 0) return true;

@@ -22,8 +22,8 @@
 namespace facet {
 
 // Whether fragments of `material` can take the SIMD path: no normal, specular or emission map,
-// a nearest, bilinear or trilinear filter (not anisotropic), and a diffuse map small enough for
-// 32-bit lane indices.
+// a nearest, bilinear or trilinear filter (not anisotropic), and a diffuse map and a frame's
+// vertices few enough for 32-bit lane indices.
 bool simd_shades(const ShadingData& d, const Material& material);
 
 // Shades `count` fragments of the tile whose first pixel is (x0, y0), all of material

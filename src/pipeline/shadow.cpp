@@ -25,11 +25,11 @@ FrameView shadow_face_view(const ShadowMap& map, const ShadowFace& face) {
 
 namespace {
 
-// A scene this small is drawn a face per worker: each face's vertex, setup and bin stages on
-// one core, whose cache then holds all that its raster reads, and every face's tiles in one
-// parallel raster pass. Larger scenes are drawn a face at a time by every worker, and keep one
-// face's geometry in memory, not six. (seed.json, 5k triangles: vertex, setup and bin of its
-// six faces took 0.74 ms on 2 threads a face at a time, against 0.84 ms of work in all.)
+// A scene this small is drawn a face per worker: a face's vertex, setup and bin stages are too
+// short to share between workers (seed.json's six faces of 5k triangles: 0.74 ms a face at a
+// time on 2 threads, 0.84 ms on one), so the faces are spread over the workers instead, and
+// every face's tiles then go through one parallel raster pass. Larger scenes are drawn a face at
+// a time by every worker, and keep one face's geometry in memory, not six.
 constexpr size_t kFacesAtOnceTriangles = 16384;
 
 // The stages before the raster, for one face: into `work`, with `threads` workers.
