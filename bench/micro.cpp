@@ -273,6 +273,62 @@ void BM_ShadeBlinnPhong(benchmark::State& state) {
 }
 BENCHMARK(BM_ShadeBlinnPhong)->ArgNames({"lights"})->DenseRange(1, 4);
 
+// The shade stage on one 64×64 tile of 256 overlapping 8-px triangles (one sample, every pixel
+// covered), a bilinear-mapped glossy material under two point lights: run_shade_tile (the SIMD
+// path, shade_simd.h) against the scalar reference shade_visible_pixel on the same pixels.
+void BM_ShadeTile(benchmark::State& state) {
+  const bool simd = state.range(0) != 0;
+  RandomTriangles in =
+      random_triangles(256, kTileSize, kTileSize, 8, 0, kTileSize, 0, kTileSize, 7);
+  const FrameView view = make_view(kTileSize, kTileSize, 1);
+  SetupChunks chunks;
+  std::vector<TriangleSetup> triangles;
+  std::vector<TriangleAttributes> attributes;
+  run_setup(in.vertices, in.sources, view, 1, chunks, triangles, attributes);
+  TileBins bins;
+  run_bin(triangles, view, 1, bins);
+  SceneData scene;
+  scene.textures.push_back(test_texture());
+  Material material;
+  material.kd = {0.9f, 0.8f, 0.7f};
+  material.ks = glm::vec3(0.3f);
+  material.ns = 48.0f;
+  material.map_kd = 0;
+  scene.materials.push_back(material);
+  for (int i = 0; i < 2; ++i) {
+    Light light;
+    light.position = {float(i) - 0.5f, 0.5f, 2.0f};
+    light.power = 50.0f;
+    scene.lights.push_back(light);
+  }
+  std::vector<TextureView> views;
+  make_texture_views(scene.textures, views);
+  const ShadingData shading = make_shading_data(scene, in.vertices, in.sources, attributes, views,
+                                                view, TextureFilter::kBilinear, 1);
+  std::vector<uint32_t> ids(kTilePixels);
+  std::vector<float> depth(kTilePixels);
+  const TileSamples tile{0, 0, 1, ids.data(), depth.data()};
+  run_raster_tile(0, bins, triangles, shading, kTileSize, kTileSize, tile);
+  int covered = 0;
+  for (uint32_t id : ids) covered += id != kNoTriangle;
+  const ShadeInputs inputs{shading, &triangles, glm::vec3(0.0f), nullptr};
+  std::vector<glm::vec3> linear(kTilePixels);
+  for (auto _ : state) {
+    if (simd) {
+      run_shade_tile(inputs, kTileSize, kTileSize, tile, linear.data());
+    } else {
+      for (int y = 0; y < kTileSize; ++y)
+        for (int x = 0; x < kTileSize; ++x)
+          linear[tile.pixel(x, y)] =
+              shade_visible_pixel(shading, triangles.data(), &ids[tile.pixel(x, y)], 1, x, y,
+                                  inputs.background, FullyLit{});
+    }
+    benchmark::DoNotOptimize(linear.data());
+  }
+  state.counters["px"] = benchmark::Counter(covered, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_ShadeTile)->ArgNames({"simd"})->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
 // ---- resolve --------------------------------------------------------------------------------
 
 void BM_Resolve(benchmark::State& state) {
