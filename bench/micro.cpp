@@ -66,6 +66,22 @@ FrameView make_view(int width, int height, int samples) {
   return view;
 }
 
+// Triangles set up and binned for one kTileSize² image (one tile) of `samples` samples.
+struct TileScene {
+  RandomTriangles in;
+  FrameView view;
+  std::vector<TriangleSetup> triangles;
+  std::vector<TriangleAttributes> attributes;
+  TileBins bins;
+};
+TileScene tile_scene(RandomTriangles in, int samples) {
+  TileScene t{std::move(in), make_view(kTileSize, kTileSize, samples), {}, {}, {}};
+  SetupChunks chunks;
+  run_setup(t.in.vertices, t.in.sources, t.view, 1, chunks, t.triangles, t.attributes);
+  run_bin(t.triangles, t.view, 1, t.bins);
+  return t;
+}
+
 // ---- setup ----------------------------------------------------------------------------------
 
 void BM_Setup(benchmark::State& state) {
@@ -120,30 +136,25 @@ void BM_RasterTile(benchmark::State& state) {
   const int samples = int(state.range(1));
   constexpr int kTriangles = 64;
   const float margin = std::min(edge * 0.7f, 31.0f);
-  RandomTriangles in = random_triangles(kTriangles, kTileSize, kTileSize, edge, margin,
-                                        kTileSize - margin, margin, kTileSize - margin, 3);
-  const FrameView view = make_view(kTileSize, kTileSize, samples);
-  SetupChunks chunks;
-  std::vector<TriangleSetup> triangles;
-  std::vector<TriangleAttributes> attributes;
-  run_setup(in.vertices, in.sources, view, 1, chunks, triangles, attributes);
-  TileBins bins;
-  run_bin(triangles, view, 1, bins);
+  const TileScene t =
+      tile_scene(random_triangles(kTriangles, kTileSize, kTileSize, edge, margin,
+                                  kTileSize - margin, margin, kTileSize - margin, 3),
+                 samples);
   std::vector<uint32_t> ids(kTilePixels * samples);
   std::vector<float> depth(ids.size());
   const TileSamples tile{0, 0, samples, ids.data(), depth.data()};
   SceneData scene;
-  const ShadingData alpha = make_shading_data(scene, in.vertices, in.sources, attributes, {}, view,
-                                              TextureFilter::kBilinear, 1);
+  const ShadingData alpha = make_shading_data(scene, t.in.vertices, t.in.sources, t.attributes, {},
+                                              t.view, TextureFilter::kBilinear, 1);
   double area = 0;  // pixels covered, summed over triangles (overdraw included)
-  for (const TriangleAttributes& a : attributes)
+  for (const TriangleAttributes& a : t.attributes)
     area += double(a.area2) / 2.0 / double(kSubpixelScale) / double(kSubpixelScale);
   for (auto _ : state) {
-    run_raster_tile(0, bins, triangles, alpha, kTileSize, kTileSize, tile);
+    run_raster_tile(0, t.bins, t.triangles, alpha, kTileSize, kTileSize, tile);
     benchmark::DoNotOptimize(depth.data());
   }
-  state.SetItemsProcessed(state.iterations() * int64_t(triangles.size()));
-  state.counters["px/tri"] = area / double(std::max<size_t>(1, triangles.size()));
+  state.SetItemsProcessed(state.iterations() * int64_t(t.triangles.size()));
+  state.counters["px/tri"] = area / double(std::max<size_t>(1, t.triangles.size()));
   state.counters["px"] = benchmark::Counter(area, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_RasterTile)
@@ -278,15 +289,8 @@ BENCHMARK(BM_ShadeBlinnPhong)->ArgNames({"lights"})->DenseRange(1, 4);
 // path, shade_simd.h) against the scalar reference shade_visible_pixel on the same pixels.
 void BM_ShadeTile(benchmark::State& state) {
   const bool simd = state.range(0) != 0;
-  RandomTriangles in =
-      random_triangles(256, kTileSize, kTileSize, 8, 0, kTileSize, 0, kTileSize, 7);
-  const FrameView view = make_view(kTileSize, kTileSize, 1);
-  SetupChunks chunks;
-  std::vector<TriangleSetup> triangles;
-  std::vector<TriangleAttributes> attributes;
-  run_setup(in.vertices, in.sources, view, 1, chunks, triangles, attributes);
-  TileBins bins;
-  run_bin(triangles, view, 1, bins);
+  const TileScene t =
+      tile_scene(random_triangles(256, kTileSize, kTileSize, 8, 0, kTileSize, 0, kTileSize, 7), 1);
   SceneData scene;
   scene.textures.push_back(test_texture());
   Material material;
@@ -303,15 +307,15 @@ void BM_ShadeTile(benchmark::State& state) {
   }
   std::vector<TextureView> views;
   make_texture_views(scene.textures, views);
-  const ShadingData shading = make_shading_data(scene, in.vertices, in.sources, attributes, views,
-                                                view, TextureFilter::kBilinear, 1);
+  const ShadingData shading = make_shading_data(scene, t.in.vertices, t.in.sources, t.attributes,
+                                                views, t.view, TextureFilter::kBilinear, 1);
   std::vector<uint32_t> ids(kTilePixels);
   std::vector<float> depth(kTilePixels);
   const TileSamples tile{0, 0, 1, ids.data(), depth.data()};
-  run_raster_tile(0, bins, triangles, shading, kTileSize, kTileSize, tile);
+  run_raster_tile(0, t.bins, t.triangles, shading, kTileSize, kTileSize, tile);
   int covered = 0;
   for (uint32_t id : ids) covered += id != kNoTriangle;
-  const ShadeInputs inputs{shading, &triangles, glm::vec3(0.0f), nullptr};
+  const ShadeInputs inputs{shading, &t.triangles, glm::vec3(0.0f), nullptr};
   std::vector<glm::vec3> linear(kTilePixels);
   for (auto _ : state) {
     if (simd) {
@@ -320,7 +324,7 @@ void BM_ShadeTile(benchmark::State& state) {
       for (int y = 0; y < kTileSize; ++y)
         for (int x = 0; x < kTileSize; ++x)
           linear[tile.pixel(x, y)] =
-              shade_visible_pixel(shading, triangles.data(), &ids[tile.pixel(x, y)], 1, x, y,
+              shade_visible_pixel(shading, t.triangles.data(), &ids[tile.pixel(x, y)], 1, x, y,
                                   inputs.background, FullyLit{});
     }
     benchmark::DoNotOptimize(linear.data());
