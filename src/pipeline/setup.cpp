@@ -49,9 +49,7 @@ SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTria
   const SetupParams params = setup_params(view);
   if (threads <= 1) {
     // One worker sets up straight into the frame's arrays: no chunks to join.
-    const SetupCounts counts =
-        setup_range(vertices, triangles, params, 0, uint32_t(triangles.size()), out, attributes);
-    return counts;
+    return setup_range(vertices, triangles, params, 0, uint32_t(triangles.size()), out, attributes);
   }
   constexpr uint32_t kChunk = 1024;
   const int count = int((triangles.size() + kChunk - 1) / kChunk);

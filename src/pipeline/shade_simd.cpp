@@ -75,12 +75,13 @@ struct alignas(64) Staged {
 HWY_INLINE V3 interpolate(DF df, const float* attribute, int components, const VI* vertex,
                           const VF* b) {
   const DI di;
+  VI first[3];  // each vertex's first component
+  for (int k = 0; k < 3; ++k) first[k] = hn::Mul(vertex[k], hn::Set(di, components));
   VF out[3];
   for (int c = 0; c < components; ++c) {
     VF sum;
     for (int k = 0; k < 3; ++k) {
-      const VI index = hn::Add(hn::Mul(vertex[k], hn::Set(di, components)), hn::Set(di, c));
-      const VF term = b[k] * hn::GatherIndex(df, attribute, index);
+      const VF term = b[k] * hn::GatherIndex(df, attribute, hn::Add(first[k], hn::Set(di, c)));
       sum = k == 0 ? term : sum + term;
     }
     out[c] = sum;
