@@ -6,6 +6,8 @@
 #include <hwy/foreach_target.h>  // must come before highway.h
 #include <hwy/highway.h>
 
+#include <algorithm>
+
 HWY_BEFORE_NAMESPACE();
 namespace facet {
 namespace HWY_NAMESPACE {
@@ -123,6 +125,65 @@ void DepthMinBlock(const DepthBlock& b, float* HWY_RESTRICT depths, size_t strid
   depth_block<false>(b, depths, nullptr, stride, 0);
 }
 
+// DepthRows' walk: one vector (or, on narrower targets, a few) per row of kRowSpanColumns.
+template <bool kIds>
+HWY_INLINE void depth_rows(const DepthRows& b, float* HWY_RESTRICT depths,
+                           uint32_t* HWY_RESTRICT ids, size_t stride, uint32_t id) {
+  using RowTag = hn::CappedTag<float, kRowSpanColumns>;
+  const RowTag df;
+  const hn::RebindToSigned<RowTag> di;
+  const hn::RebindToUnsigned<RowTag> du;
+  constexpr int kLanes =
+      HWY_LANES(float) < kRowSpanColumns ? int(HWY_LANES(float)) : kRowSpanColumns;
+  constexpr int kVectors = kRowSpanColumns / kLanes;
+  hn::Vec<decltype(di)> ramp[3][kVectors];
+  hn::Vec<RowTag> slope[kVectors];
+  hn::Mask<RowTag> in_range[kVectors];
+  for (int v = 0; v < kVectors; ++v) {
+    const auto j = hn::Add(hn::Iota(di, 0), hn::Set(di, v * kLanes));
+    for (int k = 0; k < 3; ++k) ramp[k][v] = hn::Mul(j, hn::Set(di, b.step_x[k]));
+    slope[v] = hn::Mul(hn::Set(df, b.dz_dx),
+                       hn::ConvertTo(df, hn::Add(hn::Set(di, b.x_offset), hn::ShiftLeft<8>(j))));
+    in_range[v] = covered_lanes(df, uint32_t(b.columns >> (v * kLanes)), 0);
+  }
+  constexpr int64_t kClamp = int64_t(1) << 30;
+  int64_t edge[3] = {b.edge[0], b.edge[1], b.edge[2]};
+  for (int r = 0; r < b.rows; ++r) {
+    hn::Vec<decltype(di)> e[3];
+    for (int k = 0; k < 3; ++k)
+      e[k] = hn::Set(di, int32_t(std::min(kClamp, std::max(-kClamp, edge[k]))));
+    const auto z_row = hn::Set(df, b.z_ref + b.dz_dy * float(b.y_offset + int64_t(256) * r));
+    float* row_depths = depths + r * stride;
+    for (int v = 0; v < kVectors; ++v) {
+      if (kVectors > 1 && (b.columns >> (v * kLanes) & ((uint64_t(1) << kLanes) - 1)) == 0)
+        continue;
+      const auto any = hn::Or(hn::Or(hn::Add(e[0], ramp[0][v]), hn::Add(e[1], ramp[1][v])),
+                              hn::Add(e[2], ramp[2][v]));
+      const auto covered = hn::And(in_range[v], hn::RebindMask(df, hn::Gt(any, hn::Set(di, -1))));
+      const auto z = hn::Add(hn::Add(z_row, slope[v]), hn::Set(df, b.depth_offset));
+      const auto d = hn::LoadU(df, row_depths + v * kLanes);
+      const auto nearer = hn::And(covered, hn::Lt(z, d));
+      hn::StoreU(hn::IfThenElse(nearer, z, d), df, row_depths + v * kLanes);
+      if constexpr (kIds) {
+        uint32_t* row_ids = ids + r * stride + v * kLanes;
+        hn::StoreU(
+            hn::IfThenElse(hn::RebindMask(du, nearer), hn::Set(du, id), hn::LoadU(du, row_ids)), du,
+            row_ids);
+      }
+    }
+    for (int k = 0; k < 3; ++k) edge[k] += b.step_y[k];
+  }
+}
+
+void DepthTestRows(const DepthRows& b, float* HWY_RESTRICT depths, uint32_t* HWY_RESTRICT ids,
+                   size_t stride, uint32_t id) {
+  depth_rows<true>(b, depths, ids, stride, id);
+}
+
+void DepthMinRows(const DepthRows& b, float* HWY_RESTRICT depths, size_t stride) {
+  depth_rows<false>(b, depths, nullptr, stride, 0);
+}
+
 const char* TargetName() {
   return hwy::TargetName(HWY_TARGET);
 }
@@ -138,6 +199,8 @@ namespace facet {
 
 HWY_EXPORT(DepthTestBlock);
 HWY_EXPORT(DepthMinBlock);
+HWY_EXPORT(DepthTestRows);
+HWY_EXPORT(DepthMinRows);
 HWY_EXPORT(TargetName);
 
 void depth_test_block(const DepthBlock& block, float* depths, uint32_t* ids, size_t stride,
@@ -147,6 +210,15 @@ void depth_test_block(const DepthBlock& block, float* depths, uint32_t* ids, siz
 
 void depth_min_block(const DepthBlock& block, float* depths, size_t stride) {
   HWY_DYNAMIC_DISPATCH(DepthMinBlock)(block, depths, stride);
+}
+
+void depth_test_rows(const DepthRows& rows, float* depths, uint32_t* ids, size_t stride,
+                     uint32_t id) {
+  HWY_DYNAMIC_DISPATCH(DepthTestRows)(rows, depths, ids, stride, id);
+}
+
+void depth_min_rows(const DepthRows& rows, float* depths, size_t stride) {
+  HWY_DYNAMIC_DISPATCH(DepthMinRows)(rows, depths, stride);
 }
 
 const char* simd_target_name() {

@@ -31,6 +31,32 @@ void depth_test_block(const DepthBlock& block, float* depths, uint32_t* ids, siz
 // Covered → depth = min(depth, z) — depth-only passes.
 void depth_min_block(const DepthBlock& block, float* depths, size_t stride);
 
+// The rows of a one-sample triangle within its tile, whole rows of the tile (kRowSpanColumns
+// pixels) in vectors of 32-bit lanes: a small triangle costs a vector per row, where the block
+// walk would test every 8×8 block its box touches (four for a few pixels across a block corner).
+// Each row's edge values are exact in int64; the lanes add j·step_x (j < kRowSpanColumns) in 32
+// bits to the row's value clamped to ±2^30: with |step_x|·(kRowSpanColumns − 1) < 2^30 the sum
+// keeps the sign of the exact value, and no sum overflows. Steeper triangles (edges more than
+// 256 pixels tall) take the block walk. Depths are the scalar path's expressions, as in
+// DepthBlock.
+constexpr int kRowSpanColumns = 64;
+constexpr int32_t kRowSpanMaxStep = (int32_t(1) << 30) / kRowSpanColumns;
+struct DepthRows {
+  int64_t edge[3];    // biased edge values at the centre of pixel (column 0, row 0)
+  int64_t step_y[3];  // per row
+  int32_t step_x[3];  // per column: |step_x| < kRowSpanMaxStep
+  uint64_t columns;   // bit j: column j lies in the range the walk covers
+  int rows;           // 1..kTileSize
+  // Row r's depth is (z_ref + dz_dy · float(y_offset + 256·r)), depth_row's; pixel j adds
+  // dz_dx · float(x_offset + 256·j), then depth_offset.
+  float z_ref, dz_dy, dz_dx, depth_offset;
+  int64_t y_offset;
+  int32_t x_offset;
+};
+void depth_test_rows(const DepthRows& rows, float* depths, uint32_t* ids, size_t stride,
+                     uint32_t id);
+void depth_min_rows(const DepthRows& rows, float* depths, size_t stride);
+
 // The SIMD target the dispatch picked, and the ones compiled in ("AVX3 AVX2 SSE4 ...").
 const char* simd_target_name();
 const char* simd_compiled_targets();

@@ -4,18 +4,63 @@
 // order, so ties keep the earlier triangle, as in OpenGL.
 #include "pipeline/raster.h"
 
+#include <cstdlib>
+
 #include "pipeline/depth_span.h"
 #include "pipeline/stages.h"
 
 namespace facet {
 namespace {
 
-// One triangle of a tile's bin, through the masked path when it is alpha-tested: alpha is
-// fetched before any depth is written.
-template <typename DepthTest, typename DepthSpan>
+// The part of one-sample triangle t in the tile's [x0, x1] × [y0, y1] as a DepthRows over whole
+// rows of the tile, when its edges step little enough for 32-bit lanes (depth_span.h).
+// rows.rows = 0: nothing of t in the rectangle.
+static_assert(kRowSpanColumns == kTileSize, "a row span is a row of the tile");
+bool row_span(const TriangleSetup& t, int x0, int y0, int x1, int y1, const SamplePattern& pattern,
+              DepthRows& rows) {
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(int64_t(t.a[k]) * kSubpixelScale) >= kRowSpanMaxStep) return false;
+  const int tile_x0 = x0;
+  x0 = std::max(x0, t.min_x);
+  x1 = std::min(x1, t.max_x);
+  y0 = std::max(y0, t.min_y);
+  y1 = std::min(y1, t.max_y);
+  rows.rows = 0;
+  if (x0 > x1 || y0 > y1) return true;
+  const int64_t px = int64_t(tile_x0) * kSubpixelScale + kSubpixelScale / 2;
+  const int64_t py = int64_t(y0) * kSubpixelScale + kSubpixelScale / 2;
+  const int64_t ox = pattern.offset[0][0] * kSampleUnit, oy = pattern.offset[0][1] * kSampleUnit;
+  for (int k = 0; k < 3; ++k) {
+    rows.edge[k] = int64_t(t.a[k]) * (px + ox) + int64_t(t.b[k]) * (py + oy) + t.c[k];
+    rows.step_y[k] = int64_t(t.b[k]) * kSubpixelScale;
+    rows.step_x[k] = t.a[k] * kSubpixelScale;
+  }
+  rows.columns = (~uint64_t(0) >> (63 - (x1 - tile_x0))) & (~uint64_t(0) << (x0 - tile_x0));
+  rows.rows = y1 - y0 + 1;
+  rows.z_ref = t.z_ref;
+  rows.dz_dy = t.dz_dy;
+  rows.dz_dx = t.dz_dx;
+  rows.depth_offset = sample_depth_offset(t, pattern, 0);
+  rows.y_offset = py - depth_reference_y(t);
+  rows.x_offset = int32_t(px - depth_reference_x(t));
+  return true;
+}
+
+// One triangle of a tile's bin: through the masked path when it is alpha-tested (alpha is
+// fetched before any depth is written), by rows when it has one sample and row_span takes it,
+// else by the block walk.
+template <typename DepthTest, typename DepthSpan, typename DepthRowSpan>
 void rasterize_tile_triangle(uint32_t id, const TriangleSetup& t, int x0, int y0, int x1, int y1,
                              const SamplePattern& pattern, const ShadingData& alpha,
-                             DepthTest&& depth_test, DepthSpan&& depth_span) {
+                             DepthTest&& depth_test, DepthSpan&& depth_span,
+                             DepthRowSpan&& depth_row_span) {
+  if (pattern.count == 1 && !(t.flags & kAlphaTested)) {
+    DepthRows rows;
+    if (row_span(t, x0, y0, x1, y1, pattern, rows)) {
+      if (rows.rows > 0) depth_row_span(x0, std::max(y0, t.min_y), rows);
+      return;
+    }
+  }
   if (t.flags & kAlphaTested) {
     rasterize_triangle(
         t, x0, y0, x1, y1, pattern, [&](int x, int y) { return alpha_passes(alpha, id, t, x, y); },
@@ -53,6 +98,9 @@ void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleS
           },
           [&](int x_block, int y, const DepthBlock& block) {
             depth_min_block(block, depths + out.pixel(x_block, y), kTileSize);
+          },
+          [&](int x, int y, const DepthRows& rows) {
+            depth_min_rows(rows, depths + out.pixel(x, y), kTileSize);
           });
     return;
   }
@@ -69,6 +117,10 @@ void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleS
         [&](int x_block, int y, const DepthBlock& block) {
           const size_t i = out.pixel(x_block, y);
           depth_test_block(block, depths + i, ids + i, kTileSize, id);
+        },
+        [&](int x, int y, const DepthRows& rows) {
+          const size_t i = out.pixel(x, y);
+          depth_test_rows(rows, depths + i, ids + i, kTileSize, id);
         });
   }
 }

@@ -80,5 +80,74 @@ TEST(DepthBlock, EveryTargetMatchesTheScalarPath) {
   hwy::SetSupportedTargetsForTest(0);  // back to the real CPU
 }
 
+// The row kernel against the exact int64 test, with edge values far beyond 32 bits (clamped by
+// the kernel) and steps up to its limit, on every target.
+TEST(DepthRows, EveryTargetMatchesTheScalarPath) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  std::uniform_int_distribution<int32_t> step_x(-kRowSpanMaxStep + 1, kRowSpanMaxStep - 1);
+  std::uniform_int_distribution<int64_t> step_y(-(int64_t(1) << 38), int64_t(1) << 38);
+  std::uniform_int_distribution<int64_t> edge(-(int64_t(1) << 40), int64_t(1) << 40);
+  std::uniform_int_distribution<int> rows(1, kRowSpanColumns);
+  std::uniform_int_distribution<int> offset(-200000, 200000);
+  constexpr size_t kStride = kRowSpanColumns;
+  std::vector<int64_t> targets = hwy::SupportedAndGeneratedTargets();
+  ASSERT_FALSE(targets.empty());
+  for (int64_t target : targets) {
+    hwy::SetSupportedTargetsForTest(target);
+    int covered_pixels = 0, cut_pixels = 0;
+    for (int trial = 0; trial < 3000; ++trial) {
+      DepthRows b;
+      const int scale = trial % 4;  // from steps at the limit to steps of a few pixels
+      for (int k = 0; k < 3; ++k) {
+        b.edge[k] = edge(rng) >> (7 * scale + 6);
+        b.step_x[k] = step_x(rng) >> (4 * scale);
+        b.step_y[k] = step_y(rng) >> (7 * scale + 6);
+      }
+      b.columns = trial % 5 == 0 ? ~uint64_t(0) : rng() & rng();
+      b.rows = rows(rng);
+      b.z_ref = unit(rng);
+      b.dz_dy = (unit(rng) - 0.5f) * 1e-5f;
+      b.dz_dx = (unit(rng) - 0.5f) * 1e-5f;
+      b.depth_offset = unit(rng) * 1e-3f;
+      b.y_offset = offset(rng);
+      b.x_offset = offset(rng);
+
+      std::vector<float> depths(b.rows * kStride);
+      for (float& d : depths) d = unit(rng);
+      std::vector<float> expected_depths = depths, min_depths = depths, expected_min = depths;
+      std::vector<uint32_t> ids(depths.size(), 7), expected_ids = ids;
+      for (int r = 0; r < b.rows; ++r) {
+        const float z_row = b.z_ref + b.dz_dy * float(b.y_offset + int64_t(256) * r);
+        for (int j = 0; j < kRowSpanColumns; ++j) {
+          if (!(b.columns >> j & 1)) continue;
+          bool covered = true;
+          for (int k = 0; k < 3; ++k)
+            covered = covered && b.edge[k] + int64_t(b.step_x[k]) * j + b.step_y[k] * r >= 0;
+          cut_pixels += !covered;
+          if (!covered) continue;
+          ++covered_pixels;
+          const float z = (z_row + b.dz_dx * float(b.x_offset + 256 * j)) + b.depth_offset;
+          const size_t i = r * kStride + j;
+          if (z < expected_depths[i]) {
+            expected_depths[i] = z;
+            expected_ids[i] = 42;
+          }
+          if (z < expected_min[i]) expected_min[i] = z;
+        }
+      }
+      depth_test_rows(b, depths.data(), ids.data(), kStride, 42);
+      depth_min_rows(b, min_depths.data(), kStride);
+      ASSERT_EQ(depths, expected_depths) << hwy::TargetName(target) << " trial " << trial;
+      ASSERT_EQ(ids, expected_ids) << hwy::TargetName(target) << " trial " << trial;
+      ASSERT_EQ(min_depths, expected_min) << hwy::TargetName(target) << " trial " << trial;
+    }
+    EXPECT_GT(covered_pixels, 100000);
+    EXPECT_GT(cut_pixels, 100000);
+    std::printf("depth rows on %s: bit-identical to scalar\n", hwy::TargetName(target));
+  }
+  hwy::SetSupportedTargetsForTest(0);
+}
+
 }  // namespace
 }  // namespace facet
