@@ -58,16 +58,20 @@ HWY_INLINE VF power(DF df, VF x, float e) {
   return hn::IfThenElse(hn::Gt(x, hn::Zero(df)), positive, hn::Set(df, e == 0.0f ? 1.0f : 0.0f));
 }
 
-// What the scalar staging loop reads per lane: the barycentric inputs and vertex indices.
-struct alignas(64) Staged {
-  float edge[3][kMaxLanes];     // E_k at the pixel centre (exact in int64, then rounded)
-  float edge_dx[3][kMaxLanes];  // ∂E_k per pixel step in x and y (TriangleSetup a, b · 256)
-  float edge_dy[3][kMaxLanes];
-  float area2[kMaxLanes];       // 2·area, in the same subpixel² units
-  float inv_w[3][kMaxLanes];    // 1/w of the piece's vertices
-  float bary[3][3][kMaxLanes];  // the piece's vertices in the source triangle
-  int32_t vertex[3][kMaxLanes];
-  float facing[kMaxLanes];  // -1 for a back face (lit from the side the viewer sees)
+// Per lane, what the lane's triangle gives its barycentrics and attributes. The lanes of a
+// vector are fragments in pixel order, and neighbouring pixels mostly see one triangle: each run
+// of lanes with one triangle takes that triangle's values by a broadcast and a blend, where
+// writing them lane by lane to memory and loading the vectors back would stall every vector on
+// the store forwarding (it was half the stage's time).
+struct LaneTriangles {
+  VF edge[3];                 // E_k at the run's first pixel centre (exact in int64, then rounded)
+  VF edge_dx[3], edge_dy[3];  // ∂E_k per pixel step in x and y (TriangleSetup a, b · 256)
+  VF run_x, run_y;            // the run's first pixel, in the tile
+  VF inv_area2;               // 1 / (2·area), in the same subpixel² units
+  VF inv_w[3];                // 1/w of the piece's vertices
+  VF bw[3][3];                // the piece's vertices in the source triangle, times their 1/w
+  VI vertex[3];
+  VF facing;  // -1 for a back face (lit from the side the viewer sees)
 };
 
 // b0·a[v0] + b1·a[v1] + b2·a[v2] for a vec3 (or, with `components` 2, vec2) attribute, as
@@ -309,47 +313,73 @@ void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const 
   const float specular_norm = (material.ns + 8.0f) / (8.0f * kPi);
   const bool has_specular = material.ks != glm::vec3(0.0f);
   const bool lod = filter_uses_lod(d.filter);
-  Staged staged;
   alignas(64) float colour[3][kMaxLanes];
+  alignas(64) uint16_t tail_pixels[kMaxLanes];
+  const hn::Rebind<uint16_t, DI> du16;
   for (int first = 0; first < count; first += lanes) {
-    // Scalar staging; a last, partial vector repeats its last fragment.
-    for (int lane = 0; lane < lanes; ++lane) {
-      const int f = std::min(first + lane, count - 1);
-      const uint32_t id = ids[f];
+    // A last, partial vector repeats its last fragment.
+    auto fragment = [&](int lane) { return std::min(first + lane, count - 1); };
+    const uint16_t* lane_pixels = pixels + first;
+    if (first + lanes > count) {
+      for (int lane = 0; lane < lanes; ++lane) tail_pixels[lane] = pixels[fragment(lane)];
+      lane_pixels = tail_pixels;
+    }
+    const VI pixel = hn::PromoteTo(di, hn::LoadU(du16, lane_pixels));
+    const VF pixel_x = hn::ConvertTo(df, hn::And(pixel, hn::Set(di, kTileSize - 1)));
+    const VF pixel_y = hn::ConvertTo(df, hn::ShiftRight<6>(pixel));
+    static_assert(kTileSize == 64, "row of a tile pixel: >> 6");
+
+    LaneTriangles lt;
+    for (int run_first = 0; run_first < lanes;) {
+      const uint32_t id = ids[fragment(run_first)];
+      int run_end = run_first + 1;
+      while (run_end < lanes && ids[fragment(run_end)] == id) ++run_end;
+      const bool whole = run_first == 0;  // the first run sets every lane; later ones blend in
+      const MF in_run =
+          hn::AndNot(hn::FirstN(df, size_t(run_first)), hn::FirstN(df, size_t(run_end)));
+      auto put = [&](VF& v, float value) {
+        v = whole ? hn::Set(df, value) : hn::IfThenElse(in_run, hn::Set(df, value), v);
+      };
       const TriangleSetup& t = triangles[id];
       const TriangleAttributes& a = d.attributes[id];
       const SourceTriangle& source = d.sources[a.source];
-      const int x = x0 + pixels[f] % kTileSize, y = y0 + pixels[f] / kTileSize;
+      const int tile_pixel = lane_pixels[run_first];
+      const int x = tile_pixel % kTileSize, y = tile_pixel / kTileSize;
       // E_k at the pixel centre, exactly as the raster has it.
-      const int64_t px = int64_t(x) * kSubpixelScale + kSubpixelScale / 2;
-      const int64_t py = int64_t(y) * kSubpixelScale + kSubpixelScale / 2;
-      staged.area2[lane] = float(a.area2);
+      const int64_t px = int64_t(x0 + x) * kSubpixelScale + kSubpixelScale / 2;
+      const int64_t py = int64_t(y0 + y) * kSubpixelScale + kSubpixelScale / 2;
+      put(lt.run_x, float(x));
+      put(lt.run_y, float(y));
+      put(lt.inv_area2, 1.0f / float(a.area2));
       for (int k = 0; k < 3; ++k) {
-        staged.edge[k][lane] =
-            float(int64_t(t.a[k]) * px + int64_t(t.b[k]) * py + edge_constant(t, k));
-        staged.edge_dx[k][lane] = float(t.a[k]) * kSubpixelScale;
-        staged.edge_dy[k][lane] = float(t.b[k]) * kSubpixelScale;
-        staged.inv_w[k][lane] = a.inv_w[k];
-        for (int c = 0; c < 3; ++c) staged.bary[k][c][lane] = a.source_bary[k][c];
-        staged.vertex[k][lane] = int32_t(source.v[k]);
+        put(lt.edge[k], float(int64_t(t.a[k]) * px + int64_t(t.b[k]) * py + edge_constant(t, k)));
+        put(lt.edge_dx[k], float(t.a[k]) * kSubpixelScale);
+        put(lt.edge_dy[k], float(t.b[k]) * kSubpixelScale);
+        put(lt.inv_w[k], a.inv_w[k]);
+        for (int c = 0; c < 3; ++c) put(lt.bw[k][c], a.source_bary[k][c] * a.inv_w[k]);
+        const VI v = hn::Set(di, int32_t(source.v[k]));
+        lt.vertex[k] = whole ? v : hn::IfThenElse(hn::RebindMask(di, in_run), v, lt.vertex[k]);
       }
-      staged.facing[lane] = a.back_facing ? -1.0f : 1.0f;
+      put(lt.facing, a.back_facing ? -1.0f : 1.0f);
+      run_first = run_end;
     }
 
     // interpolate_pixel: λ_k = E_k / (2·area), clamped onto the triangle and normalised, then
-    // b/w and 1/w.
-    const VF inv_area2 = hn::Set(df, 1.0f) / hn::Load(df, staged.area2);
+    // b/w and 1/w. Each lane's E_k steps from its run's first pixel by whole pixels.
+    const VF step_x = pixel_x - lt.run_x, step_y = pixel_y - lt.run_y;
+    const VF inv_area2 = lt.inv_area2;
     VF l[3], sum = hn::Zero(df);
     for (int k = 0; k < 3; ++k) {
-      l[k] = hn::Max(hn::Load(df, staged.edge[k]) * inv_area2, hn::Zero(df));
+      const VF edge = lt.edge[k] + (lt.edge_dx[k] * step_x + lt.edge_dy[k] * step_y);
+      l[k] = hn::Max(edge * inv_area2, hn::Zero(df));
       sum = sum + l[k];
     }
     const VF inv_sum = hn::Set(df, 1.0f) / sum;
     VF num[3] = {hn::Zero(df), hn::Zero(df), hn::Zero(df)}, den = hn::Zero(df);
     for (int k = 0; k < 3; ++k) {
-      const VF lk = l[k] * inv_sum, inv_w = hn::Load(df, staged.inv_w[k]);
-      for (int c = 0; c < 3; ++c) num[c] = num[c] + lk * (hn::Load(df, staged.bary[k][c]) * inv_w);
-      den = den + lk * inv_w;
+      const VF lk = l[k] * inv_sum;
+      for (int c = 0; c < 3; ++c) num[c] = num[c] + lk * lt.bw[k][c];
+      den = den + lk * lt.inv_w[k];
     }
     const VF inv_den = hn::Set(df, 1.0f) / den;
     const VF b[3] = {num[0] * inv_den, num[1] * inv_den, num[2] * inv_den};
@@ -360,16 +390,13 @@ void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const 
       VF num_dx[3] = {hn::Zero(df), hn::Zero(df), hn::Zero(df)}, den_dx = hn::Zero(df);
       VF num_dy[3] = {hn::Zero(df), hn::Zero(df), hn::Zero(df)}, den_dy = hn::Zero(df);
       for (int k = 0; k < 3; ++k) {
-        const VF dl_dx = hn::Load(df, staged.edge_dx[k]) * inv_area2;
-        const VF dl_dy = hn::Load(df, staged.edge_dy[k]) * inv_area2;
-        const VF inv_w = hn::Load(df, staged.inv_w[k]);
+        const VF dl_dx = lt.edge_dx[k] * inv_area2, dl_dy = lt.edge_dy[k] * inv_area2;
         for (int c = 0; c < 3; ++c) {
-          const VF bw = hn::Load(df, staged.bary[k][c]) * inv_w;
-          num_dx[c] = num_dx[c] + dl_dx * bw;
-          num_dy[c] = num_dy[c] + dl_dy * bw;
+          num_dx[c] = num_dx[c] + dl_dx * lt.bw[k][c];
+          num_dy[c] = num_dy[c] + dl_dy * lt.bw[k][c];
         }
-        den_dx = den_dx + dl_dx * inv_w;
-        den_dy = den_dy + dl_dy * inv_w;
+        den_dx = den_dx + dl_dx * lt.inv_w[k];
+        den_dy = den_dy + dl_dy * lt.inv_w[k];
       }
       const VF inv_den2 = inv_den * inv_den;
       for (int c = 0; c < 3; ++c) {
@@ -377,11 +404,75 @@ void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const 
         db_dy[c] = (num_dy[c] * den - num[c] * den_dy) * inv_den2;
       }
     }
-    const VI vertex[3] = {hn::Load(di, staged.vertex[0]), hn::Load(di, staged.vertex[1]),
-                          hn::Load(di, staged.vertex[2])};
+    const VI* vertex = lt.vertex;
     const V3 position = interpolate(df, world, 3, vertex, b);
     V3 normal = interpolate(df, normals, 3, vertex, b);
     const V3 uv = interpolate(df, uvs, 2, vertex, b);
+
+    // The surface frame: unit normal (towards the viewer for back faces) and unit v.
+    const VF length = hn::Sqrt(dot(normal, normal));
+    normal = select(hn::Gt(length, hn::Zero(df)), normal * (hn::Set(df, 1.0f) / length),
+                    splat(df, glm::vec3(0.0f, 1.0f, 0.0f)));
+    normal = normal * lt.facing;
+    const V3 to_eye_unnormalised = splat(df, d.eye) - position;
+    const VF eye_distance = hn::Sqrt(dot(to_eye_unnormalised, to_eye_unnormalised));
+    const V3 to_eye = select(hn::Gt(eye_distance, hn::Zero(df)),
+                             to_eye_unnormalised * (hn::Set(df, 1.0f) / eye_distance), normal);
+
+    // shade_blinn_phong, its sum over lights split in two, Σ E·(n·l) for the diffuse term and
+    // Σ E·lobe·(n·l) for the specular one, so that the shadow lookups come before the diffuse
+    // map is read and the cache misses of both are in flight at once.
+    V3 diffuse = splat(df, glm::vec3(0.0f)), specular = diffuse;
+    for (int i = 0; i < d.light_count; ++i) {
+      const Light& light = d.lights[i];
+      V3 to_light, irradiance;
+      MF reaches = hn::FirstN(df, size_t(lanes));
+      if (light.type == LightType::kDirectional) {
+        to_light = splat(df, -light.direction);
+        irradiance = splat(df, light.color * light.irradiance);
+      } else {
+        const V3 dl = splat(df, light.position) - position;
+        const VF r2 = dot(dl, dl);
+        reaches = hn::Gt(r2, hn::Zero(df));
+        to_light = dl * (hn::Set(df, 1.0f) / hn::Sqrt(r2));
+        VF e = hn::Set(df, light.power) / (hn::Set(df, 4.0f * kPi) * r2);
+        if (light.type == LightType::kSpot) {
+          const VF x = dot({hn::Neg(to_light.x), hn::Neg(to_light.y), hn::Neg(to_light.z)},
+                           splat(df, light.direction));
+          if (light.cos_inner <= light.cos_outer) {
+            e = hn::IfThenElseZero(hn::Ge(x, hn::Set(df, light.cos_inner)), e);
+          } else {
+            const VF t = hn::Min(hn::Max((x - hn::Set(df, light.cos_outer)) /
+                                             hn::Set(df, light.cos_inner - light.cos_outer),
+                                         hn::Zero(df)),
+                                 hn::Set(df, 1.0f));
+            e = e * (t * t * (hn::Set(df, 3.0f) - hn::Set(df, 2.0f) * t));
+          }
+        }
+        irradiance = splat(df, light.color) * e;
+      }
+      const VF n_dot_l = dot(normal, to_light);
+      const MF lit_anything =
+          hn::Or(hn::Or(hn::Ne(irradiance.x, hn::Zero(df)), hn::Ne(irradiance.y, hn::Zero(df))),
+                 hn::Ne(irradiance.z, hn::Zero(df)));
+      MF active = hn::And(reaches, hn::And(hn::Gt(n_dot_l, hn::Zero(df)), lit_anything));
+      if (hn::AllFalse(df, active)) continue;
+      if (maps) {
+        const VF v = shadow_visibility_simd(df, maps[i], position, normal, active);
+        active = hn::And(active, hn::Ne(v, hn::Zero(df)));
+        irradiance = irradiance * v;
+      }
+      const V3 received = irradiance * n_dot_l;
+      diffuse = select(active, diffuse + received, diffuse);
+      if (has_specular) {
+        const V3 h = to_light + to_eye;
+        const VF h_length = hn::Sqrt(dot(h, h));
+        const MF has_half = hn::Gt(h_length, hn::Zero(df));
+        const VF n_dot_h = hn::Max(hn::Zero(df), dot(normal, h * (hn::Set(df, 1.0f) / h_length)));
+        const V3 lobe = splat(df, material.ks * specular_norm) * power(df, n_dot_h, material.ns);
+        specular = select(hn::And(active, has_half), specular + received * lobe, specular);
+      }
+    }
 
     // evaluate_material: the diffuse map, if any; ks and ke are constants (simd_shades).
     V3 albedo = splat(df, material.kd);
@@ -425,69 +516,8 @@ void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const 
       albedo = albedo * rgb;
     }
 
-    // The surface frame: unit normal (towards the viewer for back faces) and unit v.
-    const VF length = hn::Sqrt(dot(normal, normal));
-    normal = select(hn::Gt(length, hn::Zero(df)), normal * (hn::Set(df, 1.0f) / length),
-                    splat(df, glm::vec3(0.0f, 1.0f, 0.0f)));
-    normal = normal * hn::Load(df, staged.facing);
-    const V3 to_eye_unnormalised = splat(df, d.eye) - position;
-    const VF eye_distance = hn::Sqrt(dot(to_eye_unnormalised, to_eye_unnormalised));
-    const V3 to_eye = select(hn::Gt(eye_distance, hn::Zero(df)),
-                             to_eye_unnormalised * (hn::Set(df, 1.0f) / eye_distance), normal);
-
-    // shade_blinn_phong.
-    V3 radiance = splat(df, material.ke) + splat(df, d.ambient) * albedo;
-    const V3 brdf_diffuse = albedo * hn::Set(df, 1.0f / kPi);
-    for (int i = 0; i < d.light_count; ++i) {
-      const Light& light = d.lights[i];
-      V3 to_light, irradiance;
-      MF reaches = hn::FirstN(df, size_t(lanes));
-      if (light.type == LightType::kDirectional) {
-        to_light = splat(df, -light.direction);
-        irradiance = splat(df, light.color * light.irradiance);
-      } else {
-        const V3 dl = splat(df, light.position) - position;
-        const VF r2 = dot(dl, dl);
-        reaches = hn::Gt(r2, hn::Zero(df));
-        to_light = dl * (hn::Set(df, 1.0f) / hn::Sqrt(r2));
-        VF e = hn::Set(df, light.power) / (hn::Set(df, 4.0f * kPi) * r2);
-        if (light.type == LightType::kSpot) {
-          const VF x = dot({hn::Neg(to_light.x), hn::Neg(to_light.y), hn::Neg(to_light.z)},
-                           splat(df, light.direction));
-          if (light.cos_inner <= light.cos_outer) {
-            e = hn::IfThenElseZero(hn::Ge(x, hn::Set(df, light.cos_inner)), e);
-          } else {
-            const VF t = hn::Min(hn::Max((x - hn::Set(df, light.cos_outer)) /
-                                             hn::Set(df, light.cos_inner - light.cos_outer),
-                                         hn::Zero(df)),
-                                 hn::Set(df, 1.0f));
-            e = e * (t * t * (hn::Set(df, 3.0f) - hn::Set(df, 2.0f) * t));
-          }
-        }
-        irradiance = splat(df, light.color) * e;
-      }
-      const VF n_dot_l = dot(normal, to_light);
-      const MF lit_anything =
-          hn::Or(hn::Or(hn::Ne(irradiance.x, hn::Zero(df)), hn::Ne(irradiance.y, hn::Zero(df))),
-                 hn::Ne(irradiance.z, hn::Zero(df)));
-      MF active = hn::And(reaches, hn::And(hn::Gt(n_dot_l, hn::Zero(df)), lit_anything));
-      if (hn::AllFalse(df, active)) continue;
-      if (maps) {
-        const VF v = shadow_visibility_simd(df, maps[i], position, normal, active);
-        active = hn::And(active, hn::Ne(v, hn::Zero(df)));
-        irradiance = irradiance * v;
-      }
-      V3 brdf = brdf_diffuse;
-      if (has_specular) {
-        const V3 h = to_light + to_eye;
-        const VF h_length = hn::Sqrt(dot(h, h));
-        const MF has_half = hn::Gt(h_length, hn::Zero(df));
-        const VF n_dot_h = hn::Max(hn::Zero(df), dot(normal, h * (hn::Set(df, 1.0f) / h_length)));
-        const V3 lobe = splat(df, material.ks * specular_norm) * power(df, n_dot_h, material.ns);
-        brdf = select(has_half, brdf + lobe, brdf);
-      }
-      radiance = select(active, radiance + irradiance * brdf * n_dot_l, radiance);
-    }
+    const V3 radiance = (splat(df, material.ke) + splat(df, d.ambient) * albedo) +
+                        (albedo * hn::Set(df, 1.0f / kPi)) * diffuse + specular;
     hn::Store(radiance.x, df, colour[0]);
     hn::Store(radiance.y, df, colour[1]);
     hn::Store(radiance.z, df, colour[2]);
