@@ -1,6 +1,6 @@
 // Setup stage: SourceTriangles in clip space → TriangleSetups ready to rasterize, by
-// setup_triangle (pipeline/setup_triangle.h) in chunks on the worker threads, joined in
-// submission order.
+// setup_snapped_triangle (pipeline/setup_triangle.h): every vertex snapped once, then the
+// triangles in chunks on the worker threads, joined in submission order.
 #include <algorithm>
 
 #include "parallel/parallel_for.h"
@@ -10,9 +10,9 @@
 namespace facet {
 namespace {
 
-SetupCounts setup_range(const VertexBuffer& vertices, const std::vector<SourceTriangle>& triangles,
-                        const SetupParams& params, uint32_t begin, uint32_t end,
-                        std::vector<TriangleSetup>& out,
+SetupCounts setup_range(const VertexBuffer& vertices, const std::vector<SnappedVertex>& snapped,
+                        const std::vector<SourceTriangle>& triangles, const SetupParams& params,
+                        uint32_t begin, uint32_t end, std::vector<TriangleSetup>& out,
                         std::vector<TriangleAttributes>& out_attributes) {
   out.clear();
   out_attributes.clear();
@@ -21,11 +21,12 @@ SetupCounts setup_range(const VertexBuffer& vertices, const std::vector<SourceTr
     const SourceTriangle& tri = triangles[t];
     const glm::vec4 clip[3] = {vertices.clip[tri.v[0]], vertices.clip[tri.v[1]],
                                vertices.clip[tri.v[2]]};
+    const SnappedVertex corner[3] = {snapped[tri.v[0]], snapped[tri.v[1]], snapped[tri.v[2]]};
     TriangleSetup pieces[kMaxPieces];
     TriangleAttributes attributes[kMaxPieces];
     bool survived;
-    const int n = setup_triangle(clip, tri.mirrored, tri.alpha_tested, t, params, pieces,
-                                 attributes, survived);
+    const int n = setup_snapped_triangle(clip, corner, tri.mirrored, tri.alpha_tested, t, params,
+                                         pieces, attributes, survived);
     for (int k = 0; k < n; ++k) {
       out.push_back(pieces[k]);
       out_attributes.push_back(attributes[k]);
@@ -47,9 +48,19 @@ SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTria
                       std::vector<TriangleSetup>& out,
                       std::vector<TriangleAttributes>& attributes) {
   const SetupParams params = setup_params(view);
+  const setup_detail::ClipPlanes planes(params);
+  std::vector<SnappedVertex>& snapped = chunks.snapped;
+  snapped.resize(vertices.clip.size());
+  constexpr size_t kVertexChunk = 4096;
+  parallel_for(int((snapped.size() + kVertexChunk - 1) / kVertexChunk), threads, [&](int c) {
+    const size_t end = std::min(snapped.size(), (size_t(c) + 1) * kVertexChunk);
+    for (size_t v = size_t(c) * kVertexChunk; v < end; ++v)
+      snapped[v] = snap_vertex(vertices.clip[v], planes, params);
+  });
   if (threads <= 1) {
     // One worker sets up straight into the frame's arrays: no chunks to join.
-    return setup_range(vertices, triangles, params, 0, uint32_t(triangles.size()), out, attributes);
+    return setup_range(vertices, snapped, triangles, params, 0, uint32_t(triangles.size()), out,
+                       attributes);
   }
   constexpr uint32_t kChunk = 1024;
   const int count = int((triangles.size() + kChunk - 1) / kChunk);
@@ -58,8 +69,8 @@ SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTria
     uint32_t begin = uint32_t(c) * kChunk;
     uint32_t end = uint32_t(std::min<size_t>(triangles.size(), size_t(begin) + kChunk));
     SetupChunks::Chunk& chunk = chunks.chunks[c];
-    chunk.counts =
-        setup_range(vertices, triangles, params, begin, end, chunk.pieces, chunk.attributes);
+    chunk.counts = setup_range(vertices, snapped, triangles, params, begin, end, chunk.pieces,
+                               chunk.attributes);
   });
   // Joined in chunk order, the pieces keep submission order: ids are the same for any thread
   // count.

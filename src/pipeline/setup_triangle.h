@@ -141,72 +141,131 @@ FACET_HD inline bool build_setup(const ScreenVertex v[3], int64_t area2, const S
 // Each of the six planes clipped against adds at most one vertex: at most 9 vertices, 7 pieces.
 constexpr int kMaxPieces = 7;
 
-// Sets up source triangle `source` with clip-space corners `clip`: writes its pieces to
-// out[0..n) and out_attributes[0..n) and returns n (0..kMaxPieces); `survived` tells whether it
-// passed culling (a piece may still cover no pixel of the image).
-FACET_HD inline int setup_triangle(const glm::vec4 clip[3], bool mirrored, bool alpha_tested,
-                                   uint32_t source, const SetupParams& view, TriangleSetup* out,
-                                   TriangleAttributes* out_attributes, bool& survived) {
+namespace setup_detail {
+
+// The clip planes as glm::dot(plane, clip) ≥ 0: the frustum, then the guard band, x_ndc within
+// ±(1 + 2G/W), which keeps x within G pixels of the image.
+struct ClipPlanes {
+  glm::vec4 frustum[6], guard[4];
+  FACET_HD explicit ClipPlanes(const SetupParams& view) {
+    const float gx = 1.0f + 2.0f * kGuardBandPixels / float(view.width);
+    const float gy = 1.0f + 2.0f * kGuardBandPixels / float(view.height);
+    const glm::vec4 f[6] = {{1, 0, 0, 1},  {-1, 0, 0, 1}, {0, 1, 0, 1},
+                            {0, -1, 0, 1}, {0, 0, 1, 1},  {0, 0, -1, 1}};
+    const glm::vec4 g[4] = {{-1, 0, 0, gx}, {1, 0, 0, gx}, {0, -1, 0, gy}, {0, 1, 0, gy}};
+    for (int p = 0; p < 6; ++p) frustum[p] = f[p];
+    for (int p = 0; p < 4; ++p) guard[p] = g[p];
+  }
+};
+
+// A clip-space point divided and snapped: clipping keeps every point within the guard band,
+// less than 2^21 pixels from the image (kGuardBandPixels); only float overflow on the way there
+// (clip coordinates near FLT_MAX, whose plane distances overflow to inf, making t NaN) breaks
+// that, and such a piece would overflow the 64-bit edge functions, so it is dropped
+// (`representable` false), not snapped.
+FACET_HD inline ScreenVertex to_screen(const glm::vec4& c, glm::vec3 bary, float width,
+                                       float height, bool& representable) {
+  ScreenVertex s;
+  const float inv_w = 1.0f / c.w;
+  const float x = (c.x * inv_w * 0.5f + 0.5f) * width;
+  const float y = (0.5f - c.y * inv_w * 0.5f) * height;  // image y runs down
+  representable =
+      std::abs(x) < 2.0f * kGuardBandPixels && std::abs(y) < 2.0f * kGuardBandPixels && c.w > 0.0f;
+  s.x = round_to_subpixel(x);
+  s.y = round_to_subpixel(y);
+  s.z = c.z * inv_w * 0.5f + 0.5f;
+  s.inv_w = inv_w;
+  s.bary = bary;
+  return s;
+}
+
+}  // namespace setup_detail
+
+// What setup needs of one vertex on its own: the planes it lies outside of, and where it snaps
+// when its triangle needs no clipping. Found once per vertex by the CPU's setup stage (a vertex
+// is shared by about six triangles), per corner by setup_triangle.
+constexpr uint32_t kOutsideFrustum = 0x3f;       // bit p: outside frustum plane p
+constexpr uint32_t kOutsideClipped = 0x3f0;      // near, far and the four guard-band planes
+constexpr uint32_t kNotFinite = 1u << 10;        // a NaN or infinite coordinate
+constexpr uint32_t kUnrepresentable = 1u << 11;  // its snap is not to be used (to_screen)
+struct SnappedVertex {
+  int64_t x, y;  // snapped, subpixel units, y down
+  float z, inv_w;
+  uint32_t outside;
+};
+
+// The SnappedVertex of clip-space point c, with the planes of `view`.
+FACET_HD inline SnappedVertex snap_vertex(const glm::vec4& c,
+                                          const setup_detail::ClipPlanes& planes,
+                                          const SetupParams& view) {
+  using namespace setup_detail;
+  SnappedVertex v;
+  v.outside = 0;
+  for (int p = 0; p < 6; ++p) v.outside |= unsigned(glm::dot(planes.frustum[p], c) < 0.0f) << p;
+  for (int p = 0; p < 4; ++p) v.outside |= unsigned(glm::dot(planes.guard[p], c) < 0.0f) << (6 + p);
+  for (int i = 0; i < 4; ++i)
+    if (!std::isfinite(c[i])) v.outside |= kNotFinite;
+  bool representable;
+  const ScreenVertex s =
+      to_screen(c, glm::vec3(0.0f), float(view.width), float(view.height), representable);
+  if (!representable) v.outside |= kUnrepresentable;
+  v.x = s.x;
+  v.y = s.y;
+  v.z = s.z;
+  v.inv_w = s.inv_w;
+  return v;
+}
+
+// Sets up source triangle `source` with clip-space corners `clip`, snapped by snap_vertex into
+// `corner`: writes its pieces to out[0..n) and out_attributes[0..n) and returns n
+// (0..kMaxPieces); `survived` tells whether it passed culling (a piece may still cover no pixel
+// of the image).
+FACET_HD inline int setup_snapped_triangle(const glm::vec4 clip[3], const SnappedVertex corner[3],
+                                           bool mirrored, bool alpha_tested, uint32_t source,
+                                           const SetupParams& view, TriangleSetup* out,
+                                           TriangleAttributes* out_attributes, bool& survived) {
   using namespace setup_detail;
   survived = false;
-  const glm::vec4 frustum[6] = {{1, 0, 0, 1},  {-1, 0, 0, 1}, {0, 1, 0, 1},
-                                {0, -1, 0, 1}, {0, 0, 1, 1},  {0, 0, -1, 1}};
-  // The guard band as clip planes: x_ndc within ±(1 + 2G/W) keeps x within G pixels of the
-  // image.
-  const float gx = 1.0f + 2.0f * kGuardBandPixels / float(view.width);
-  const float gy = 1.0f + 2.0f * kGuardBandPixels / float(view.height);
-  const glm::vec4 guard[4] = {{-1, 0, 0, gx}, {1, 0, 0, gx}, {0, -1, 0, gy}, {0, 1, 0, gy}};
-  const float width = float(view.width), height = float(view.height);
-
-  ClipPoint polygon[kMaxPolygon], scratch[kMaxPolygon];
-  for (int k = 0; k < 3; ++k) {
-    polygon[k].clip = clip[k];
-    polygon[k].bary = glm::vec3(k == 0, k == 1, k == 2);
-  }
-  bool outside = false;
-  for (const glm::vec4& plane : frustum) {
-    outside = outside ||
-              (glm::dot(plane, polygon[0].clip) < 0.0f && glm::dot(plane, polygon[1].clip) < 0.0f &&
-               glm::dot(plane, polygon[2].clip) < 0.0f);
-  }
-  // A vertex with NaN or infinite coordinates has no place on the screen.
-  for (int k = 0; k < 3; ++k)
-    for (int c = 0; c < 4; ++c) outside = outside || !std::isfinite(polygon[k].clip[c]);
-  if (outside) return 0;
-
-  int count = 3;
-  auto clip_against = [&](glm::vec4 plane) {
-    bool needed = false;
-    for (int k = 0; k < count; ++k) needed = needed || glm::dot(plane, polygon[k].clip) < 0.0f;
-    if (!needed) return;
-    count = clip_polygon(polygon, count, plane, scratch);
-    for (int k = 0; k < count; ++k) polygon[k] = scratch[k];
-  };
-  clip_against(frustum[4]);  // near: z ≥ -w, which also makes w ≥ near > 0
-  clip_against(frustum[5]);  // far
-  for (const glm::vec4& plane : guard) clip_against(plane);
-  if (count < 3) return 0;
+  const uint32_t any = corner[0].outside | corner[1].outside | corner[2].outside;
+  const uint32_t all = corner[0].outside & corner[1].outside & corner[2].outside;
+  // Wholly outside one frustum plane, or with a vertex that has no place on the screen.
+  if ((all & kOutsideFrustum) != 0 || (any & kNotFinite) != 0) return 0;
 
   ScreenVertex screen[kMaxPolygon];
-  bool representable = true;
-  for (int k = 0; k < count; ++k) {
-    const glm::vec4& c = polygon[k].clip;
-    float inv_w = 1.0f / c.w;
-    float x = (c.x * inv_w * 0.5f + 0.5f) * width;
-    float y = (0.5f - c.y * inv_w * 0.5f) * height;  // image y runs down
-    // Clipping keeps every point within the guard band, less than 2^21 pixels from the image
-    // (kGuardBandPixels). Only float overflow on the way there (clip coordinates near FLT_MAX,
-    // whose plane distances overflow to inf, making t NaN) breaks that; such a piece would
-    // overflow the 64-bit edge functions, so it is dropped, not snapped.
-    representable = representable && std::abs(x) < 2.0f * kGuardBandPixels &&
-                    std::abs(y) < 2.0f * kGuardBandPixels && c.w > 0.0f;
-    screen[k].x = round_to_subpixel(x);
-    screen[k].y = round_to_subpixel(y);
-    screen[k].z = c.z * inv_w * 0.5f + 0.5f;
-    screen[k].inv_w = inv_w;
-    screen[k].bary = polygon[k].bary;
+  int count = 3;
+  if ((any & kOutsideClipped) == 0) {
+    // Inside near, far and the guard band: the corners as snapped.
+    if (any & kUnrepresentable) return 0;
+    for (int k = 0; k < 3; ++k)
+      screen[k] = {corner[k].x, corner[k].y, corner[k].z, corner[k].inv_w,
+                   glm::vec3(k == 0, k == 1, k == 2)};
+  } else {
+    const ClipPlanes planes(view);
+    ClipPoint polygon[kMaxPolygon], scratch[kMaxPolygon];
+    for (int k = 0; k < 3; ++k) {
+      polygon[k].clip = clip[k];
+      polygon[k].bary = glm::vec3(k == 0, k == 1, k == 2);
+    }
+    auto clip_against = [&](glm::vec4 plane) {
+      bool needed = false;
+      for (int k = 0; k < count; ++k) needed = needed || glm::dot(plane, polygon[k].clip) < 0.0f;
+      if (!needed) return;
+      count = clip_polygon(polygon, count, plane, scratch);
+      for (int k = 0; k < count; ++k) polygon[k] = scratch[k];
+    };
+    clip_against(planes.frustum[4]);  // near: z ≥ -w, which also makes w ≥ near > 0
+    clip_against(planes.frustum[5]);  // far
+    for (const glm::vec4& plane : planes.guard) clip_against(plane);
+    if (count < 3) return 0;
+    bool representable = true;
+    for (int k = 0; k < count; ++k) {
+      bool point_representable;
+      screen[k] = to_screen(polygon[k].clip, polygon[k].bary, float(view.width), float(view.height),
+                            point_representable);
+      representable = representable && point_representable;
+    }
+    if (!representable) return 0;
   }
-  if (!representable) return 0;
 
   int pieces = 0;
   for (int k = 1; k + 1 < count; ++k) {
@@ -229,6 +288,18 @@ FACET_HD inline int setup_triangle(const glm::vec4 clip[3], bool mirrored, bool 
       ++pieces;
   }
   return pieces;
+}
+
+// setup_snapped_triangle with the corners snapped here (the CUDA backend's setup).
+FACET_HD inline int setup_triangle(const glm::vec4 clip[3], bool mirrored, bool alpha_tested,
+                                   uint32_t source, const SetupParams& view, TriangleSetup* out,
+                                   TriangleAttributes* out_attributes, bool& survived) {
+  const setup_detail::ClipPlanes planes(view);
+  const SnappedVertex corner[3] = {snap_vertex(clip[0], planes, view),
+                                   snap_vertex(clip[1], planes, view),
+                                   snap_vertex(clip[2], planes, view)};
+  return setup_snapped_triangle(clip, corner, mirrored, alpha_tested, source, view, out,
+                                out_attributes, survived);
 }
 
 }  // namespace facet

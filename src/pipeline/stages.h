@@ -54,6 +54,7 @@ struct SetupChunks {
   };
   std::vector<Chunk> chunks;
   std::vector<size_t> offsets;
+  std::vector<SnappedVertex> snapped;  // snap_vertex of every vertex
 };
 SetupParams setup_params(const FrameView& view);
 SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTriangle>& triangles,
