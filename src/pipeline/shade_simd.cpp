@@ -51,9 +51,19 @@ HWY_INLINE V3 select(MF m, V3 a, V3 b) {
   return {hn::IfThenElse(m, a.x, b.x), hn::IfThenElse(m, a.y, b.y), hn::IfThenElse(m, a.z, b.z)};
 }
 
-// x^e for x ≥ 0, as exp(e · log x) to a few ulp (Highway's contrib/math); 0^e is 0, and 1 for
-// e = 0, as std::pow has them.
+// x^e for x ≥ 0. A whole exponent up to 1024 (Blinn-Phong's usual ns) by repeated squaring,
+// within a few ulp per multiply; any other as exp(e · log x) to a few ulp (Highway's
+// contrib/math). 0^e is 0, and 1 for e = 0, as std::pow has them.
 HWY_INLINE VF power(DF df, VF x, float e) {
+  if (e >= 1.0f && e <= 1024.0f && e == float(int(e))) {
+    VF result = hn::Set(df, 1.0f), square = x;
+    for (int bits = int(e);;) {
+      if (bits & 1) result = result * square;
+      bits >>= 1;
+      if (bits == 0) return result;
+      square = square * square;
+    }
+  }
   const VF positive = hn::Exp(df, hn::Log(df, hn::Max(x, hn::Set(df, 1e-30f))) * hn::Set(df, e));
   return hn::IfThenElse(hn::Gt(x, hn::Zero(df)), positive, hn::Set(df, e == 0.0f ? 1.0f : 0.0f));
 }
