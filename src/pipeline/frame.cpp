@@ -152,13 +152,35 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
 
   const FrameView view = camera_view(camera, options);
 
+  // The image's vertex, setup and bin stages, on `threads` workers.
+  auto run_geometry = [&](int threads) {
+    Clock::time_point since = Clock::now();
+    run_vertex(scene, view, threads, vertices_, sources_);
+    stats.vertex_ms = elapsed_ms(since);
+    since = Clock::now();
+    const SetupCounts counts =
+        run_setup(vertices_, sources_, view, threads, setup_chunks_, triangles_, attributes_);
+    stats.setup_ms = elapsed_ms(since);
+    stats.triangles_after_cull = counts.after_cull;
+    stats.triangles_after_clip = counts.after_clip;
+    since = Clock::now();
+    run_bin(triangles_, view, threads, bins_);
+    stats.bin_ms = elapsed_ms(since);
+  };
+  bool geometry_done = false;
+
   Clock::time_point t = Clock::now();
   const bool shadows = options.shadows != ShadowMode::kOff && !scene.lights.empty();
   const ShadowSource* shadow_source = nullptr;
   if (shadows && options.shadows == ShadowMode::kMap) {
     shadow_map_key(scene, options, next_shadow_key_);
     if (!options.cache_shadows || !(next_shadow_key_ == shadow_key_)) {
-      run_shadow_maps(scene, options, stats.threads, shadow_work_, shadow_maps_);
+      // The image's geometry needs no shadow map: a small scene's runs on one worker beside the
+      // faces' (run_shadow_maps).
+      const AlongsideTask geometry{
+          [](void* run) { (*static_cast<decltype(run_geometry)*>(run))(1); }, &run_geometry};
+      geometry_done =
+          run_shadow_maps(scene, options, stats.threads, shadow_work_, shadow_maps_, geometry);
       std::swap(shadow_key_, next_shadow_key_);
       for (const ShadowMap& map : shadow_maps_.maps)
         stats.shadow_faces_drawn += int(map.faces.size());
@@ -170,22 +192,14 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
     shadow_source = &ray_shadows_;
   }
   stats.shadow_ms = elapsed_ms(t);
-
-  t = Clock::now();
-  run_vertex(scene, view, stats.threads, vertices_, sources_);
-  stats.vertex_ms = elapsed_ms(t);
+  // Run beside the shadow maps, the geometry's stages keep their own times, and the shadow stage
+  // the rest of the phase's, so that the stages still add up to the frame.
+  if (geometry_done)
+    stats.shadow_ms =
+        std::max(0.0, stats.shadow_ms - (stats.vertex_ms + stats.setup_ms + stats.bin_ms));
+  else
+    run_geometry(stats.threads);
   stats.triangles_in = scene.triangle_count();
-
-  t = Clock::now();
-  SetupCounts counts =
-      run_setup(vertices_, sources_, view, stats.threads, setup_chunks_, triangles_, attributes_);
-  stats.setup_ms = elapsed_ms(t);
-  stats.triangles_after_cull = counts.after_cull;
-  stats.triangles_after_clip = counts.after_clip;
-
-  t = Clock::now();
-  run_bin(triangles_, view, stats.threads, bins_);
-  stats.bin_ms = elapsed_ms(t);
 
   const int tiles = bins_.tiles_x * bins_.tiles_y;
   make_texture_views(scene.textures, texture_views_);

@@ -79,8 +79,8 @@ void raster_drawn_tiles(int threads, int size, ShadowWork& work, int first_face)
 
 }  // namespace
 
-void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int threads,
-                     ShadowWork& work, ShadowMapSet& set) {
+bool run_shadow_maps(const SceneData& scene, const RenderOptions& options, int threads,
+                     ShadowWork& work, ShadowMapSet& set, AlongsideTask alongside) {
   const int size = options.shadow_map_size;
   // Alpha-tested surfaces cut their shadows too (SPEC §4), sampled as the image samples them.
   make_texture_views(scene.textures, work.texture_views);
@@ -103,30 +103,41 @@ void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int t
     // The costliest faces first, judged by the triangles each had last frame: the faces of one
     // light differ tenfold (seed.json: 0.42 ms for the face the model fills, 0.01 for empty
     // ones), and a costly face taken last would leave the other workers idle.
-    work.face_order.resize(faces);
-    for (int f = 0; f < faces; ++f) work.face_order[f] = f;
+    // Task `faces` is the alongside work, costed as a face of every triangle.
+    const int tasks = faces + (alongside.run ? 1 : 0);
+    work.face_order.resize(tasks);
+    for (int f = 0; f < tasks; ++f) work.face_order[f] = f;
+    auto cost = [&](int task) {
+      return task == faces ? scene.triangle_count() : work.faces[task].triangles.size();
+    };
     std::sort(work.face_order.begin(), work.face_order.end(), [&](int a, int b) {
-      const size_t na = work.faces[a].triangles.size(), nb = work.faces[b].triangles.size();
+      const size_t na = cost(a), nb = cost(b);
       return na != nb ? na > nb : a < b;
     });
-    parallel_for(faces, threads, [&](int i) {
+    parallel_for(tasks, threads, [&](int i) {
       const int f = work.face_order[i];
-      prepare_face(scene, options, *work.face_maps[f], *work.face_list[f], 1, work, work.faces[f]);
+      if (f == faces)
+        alongside.run(alongside.context);
+      else
+        prepare_face(scene, options, *work.face_maps[f], *work.face_list[f], 1, work,
+                     work.faces[f]);
     });
     work.drawn_tiles.clear();
     for (int f = 0; f < faces; ++f) list_drawn_tiles(*work.face_list[f], f, work);
     raster_drawn_tiles(threads, size, work, 0);
-  } else {
-    if (work.faces.empty()) work.faces.resize(1);
-    for (int f = 0; f < faces; ++f) {
-      prepare_face(scene, options, *work.face_maps[f], *work.face_list[f], threads, work,
-                   work.faces[0]);
-      work.drawn_tiles.clear();
-      list_drawn_tiles(*work.face_list[f], 0, work);
-      raster_drawn_tiles(threads, size, work, f);
-    }
+    set.refresh_views();
+    return alongside.run != nullptr;
+  }
+  if (work.faces.empty()) work.faces.resize(1);
+  for (int f = 0; f < faces; ++f) {
+    prepare_face(scene, options, *work.face_maps[f], *work.face_list[f], threads, work,
+                 work.faces[0]);
+    work.drawn_tiles.clear();
+    list_drawn_tiles(*work.face_list[f], 0, work);
+    raster_drawn_tiles(threads, size, work, f);
   }
   set.refresh_views();
+  return false;
 }
 
 void shadow_map_key(const SceneData& scene, const RenderOptions& options, ShadowMapKey& key) {

@@ -118,8 +118,15 @@ struct ShadowWork {
 // The view a shadow face is drawn with: depth only, one sample per texel, no face culling, and
 // the slope-scaled bias of shading/shadow_map.h.
 FrameView shadow_face_view(const ShadowMap& map, const ShadowFace& face);
-void run_shadow_maps(const SceneData& scene, const RenderOptions& options, int threads,
-                     ShadowWork& work, ShadowMapSet& maps);
+// `alongside` (if any) is work that needs no shadow map: with a scene small enough that the
+// faces are prepared one per worker, it runs on one worker as one more such task, and the call
+// returns true; otherwise it is not run and the call returns false.
+struct AlongsideTask {
+  void (*run)(void* context) = nullptr;
+  void* context = nullptr;
+};
+bool run_shadow_maps(const SceneData& scene, const RenderOptions& options, int threads,
+                     ShadowWork& work, ShadowMapSet& maps, AlongsideTask alongside = {});
 
 // What shadow maps depend on: when two frames' keys are equal, the maps can be reused.
 struct ShadowMapKey {
