@@ -27,17 +27,34 @@ glm::vec3 to_vec3(const Vec3& v) {
   return {v[0], v[1], v[2]};
 }
 
-// Tiles in the order the workers take them: the fullest bins first, so that no long tile is
-// left to start last while the other workers idle; ties in tile order. Every tile is drawn on
+// Tiles in the order the workers take them: the drawn tiles fullest bin first, so that no long
+// tile is left to start last while the other workers idle (ties in tile order), and the empty
+// ones spread evenly between them. An empty tile is a background fill, bound by memory writes:
+// spread out, one worker's fills overlap the others' shading instead of every worker filling at
+// once at the end (seed.json's resolve on 2 threads: 0.57 -> 0.49 ms). Every tile is drawn on
 // its own, so the order never changes the image.
-void order_tiles(const TileBins& bins, std::vector<int>& order) {
-  order.resize(bins.triangles.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = int(i);
+void order_tiles(const TileBins& bins, std::vector<int>& drawn, std::vector<int>& order) {
+  drawn.clear();
+  order.clear();
+  for (int tile = 0; tile < int(bins.triangles.size()); ++tile)
+    (bins.triangles[tile].empty() ? order : drawn).push_back(tile);
   // std::sort, not stable_sort, which would allocate a buffer every frame.
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
+  std::sort(drawn.begin(), drawn.end(), [&](int a, int b) {
     const size_t na = bins.triangles[a].size(), nb = bins.triangles[b].size();
     return na != nb ? na > nb : a < b;
   });
+  if (drawn.empty()) return;
+  // `order` holds the empty tiles; they go after drawn tile i while fewer than
+  // (i + 1)·empty/drawn of them are placed.
+  const size_t empty = order.size();
+  order.resize(drawn.size() + empty);
+  std::copy_backward(order.begin(), order.begin() + empty, order.end());
+  size_t next_empty = drawn.size(), out = 0;
+  for (size_t i = 0; i < drawn.size(); ++i) {
+    order[out++] = drawn[i];
+    for (const size_t until = drawn.size() + (i + 1) * empty / drawn.size(); next_empty < until;)
+      order[out++] = order[next_empty++];
+  }
 }
 
 // The samples and colours of one tile into the whole grid's buffers, for a resolve by rows.
@@ -231,7 +248,7 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
   const BackgroundPixel background =
       resolve_in_tile ? resolve_background(inputs.background, ssaa, view.samples, options.exposure)
                       : BackgroundPixel{};
-  order_tiles(bins_, tile_order_);
+  order_tiles(bins_, drawn_tiles_, tile_order_);
   for (TileScratch& scratch : tile_scratch_)
     scratch.raster_ns = scratch.shade_ns = scratch.resolve_ns = 0;
   auto add_since = [](int64_t& total, Clock::time_point& since) {

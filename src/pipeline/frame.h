@@ -31,7 +31,8 @@ class FrameRenderer {
   // The whole sample grid, only for an ssaa that does not divide kTileSize.
   VisibilityBuffer grid_;
   std::vector<glm::vec3> grid_linear_;
-  std::vector<int> tile_order_;  // the tile pass's order (kept: no allocation per frame)
+  std::vector<int> tile_order_;   // the tile pass's order (kept: no allocation per frame)
+  std::vector<int> drawn_tiles_;  // order_tiles' scratch
   std::vector<TextureView> texture_views_;
   ShadowWork shadow_work_;
   ShadowMapSet shadow_maps_;
