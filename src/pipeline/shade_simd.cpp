@@ -6,6 +6,7 @@
 #include <hwy/foreach_target.h>  // must come before highway.h
 #include <hwy/highway.h>
 
+#include "hwy/cache_control.h"
 #include "hwy/contrib/math/math-inl.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -113,14 +114,18 @@ HWY_INLINE VI wrap(DF df, VF i, float size) {
   return hn::ConvertTo(DI(), r);
 }
 
-// The diffuse map's rgb at uv, as sample_texture with a nearest or bilinear filter. Lanes
-// whose texel coordinates are 2^23 or more (or not finite) are set in `far`, for the scalar
-// sampler.
-HWY_INLINE V3 sample_rgb(DF df, const TextureLevelView& level, TextureFilter filter, VF u, VF v,
-                         MF& far) {
+// The texels a nearest or bilinear lookup of the diffuse map at uv reads, as sample_texture
+// finds them, and the bilinear weights. Lanes whose texel coordinates are 2^23 or more (or not
+// finite) are set in `far`, for the scalar sampler.
+struct TexelTaps {
+  VI i0, i1, j0, j1;  // columns and rows, wrapped onto the level
+  VF ax, ay;          // the bilinear fractions
+  MF far;
+};
+HWY_INLINE TexelTaps texel_taps(DF df, const TextureLevelView& level, TextureFilter filter, VF u,
+                                VF v) {
   const DI di;
   const float width = float(level.width), height = float(level.height);
-  const float* texels = &level.texels[0].x;
   const VF limit = hn::Set(df, 8388608.0f);
   VF x = u * hn::Set(df, width), y = v * hn::Set(df, height);
   if (filter == TextureFilter::kBilinear) {
@@ -128,30 +133,59 @@ HWY_INLINE V3 sample_rgb(DF df, const TextureLevelView& level, TextureFilter fil
     y = y - hn::Set(df, 0.5f);
   }
   const MF near = hn::And(hn::Lt(hn::Abs(x), limit), hn::Lt(hn::Abs(y), limit));
-  far = hn::Not(near);
+  TexelTaps taps;
+  taps.far = hn::Not(near);
   x = hn::IfThenElseZero(near, x);
   y = hn::IfThenElseZero(near, y);
   const VF fx = hn::Floor(x), fy = hn::Floor(y);
-  const VI i0 = wrap(df, fx, width), j0 = wrap(df, fy, height);
-  const VI w = hn::Set(di, level.width);
+  taps.i0 = wrap(df, fx, width);
+  taps.j0 = wrap(df, fy, height);
+  const VI one = hn::Set(di, 1);
+  const VI w = hn::Set(di, level.width), h = hn::Set(di, level.height);
+  taps.i1 = hn::IfThenZeroElse(hn::Eq(hn::Add(taps.i0, one), w), hn::Add(taps.i0, one));
+  taps.j1 = hn::IfThenZeroElse(hn::Eq(hn::Add(taps.j0, one), h), hn::Add(taps.j0, one));
+  taps.ax = x - fx;
+  taps.ay = y - fy;
+  return taps;
+}
+
+// Index of texel (i, j)'s channel c in the level's floats.
+HWY_INLINE VI texel_index(const TextureLevelView& level, VI i, VI j, int c) {
+  const DI di;
+  return hn::Add(hn::ShiftLeft<2>(hn::Add(hn::Mul(j, hn::Set(di, level.width)), i)),
+                 hn::Set(di, c));
+}
+
+// Starts loading the rows the taps read into the cache. A minified map's texels are cache misses,
+// pixel after pixel; asked for as soon as uv is known, they arrive while the lights are
+// evaluated, where the gathers would otherwise wait for them.
+HWY_INLINE void prefetch_taps(DF df, const TextureLevelView& level, TextureFilter filter,
+                              const TexelTaps& taps) {
+  alignas(64) int32_t rows[2][kMaxLanes];
+  hn::Store(texel_index(level, taps.i0, taps.j0, 0), DI(), rows[0]);
+  const int row_count = filter == TextureFilter::kBilinear ? 2 : 1;
+  if (row_count == 2) hn::Store(texel_index(level, taps.i0, taps.j1, 0), DI(), rows[1]);
+  const float* texels = &level.texels[0].x;
+  for (int r = 0; r < row_count; ++r)
+    for (size_t lane = 0; lane < hn::Lanes(df); ++lane) hwy::Prefetch(texels + rows[r][lane]);
+}
+
+// The rgb the taps give, as sample_texture with a nearest or bilinear filter.
+HWY_INLINE V3 fetch_rgb(DF df, const TextureLevelView& level, TextureFilter filter,
+                        const TexelTaps& taps) {
+  const float* texels = &level.texels[0].x;
   auto fetch = [&](VI i, VI j, int c) {
-    const VI index = hn::Add(hn::ShiftLeft<2>(hn::Add(hn::Mul(j, w), i)), hn::Set(di, c));
-    return hn::GatherIndex(df, texels, index);
+    return hn::GatherIndex(df, texels, texel_index(level, i, j, c));
   };
   if (filter == TextureFilter::kNearest)
-    return {fetch(i0, j0, 0), fetch(i0, j0, 1), fetch(i0, j0, 2)};
-  const VI one = hn::Set(di, 1);
-  const VI i1 = hn::IfThenZeroElse(hn::Eq(hn::Add(i0, one), w), hn::Add(i0, one));
-  const VI j1 =
-      hn::IfThenZeroElse(hn::Eq(hn::Add(j0, one), hn::Set(di, level.height)), hn::Add(j0, one));
+    return {fetch(taps.i0, taps.j0, 0), fetch(taps.i0, taps.j0, 1), fetch(taps.i0, taps.j0, 2)};
   // glm::mix(a, b, t) = a·(1 − t) + b·t, per channel.
-  const VF ax = x - fx, ay = y - fy;
-  const VF bx = hn::Set(df, 1.0f) - ax, by = hn::Set(df, 1.0f) - ay;
+  const VF bx = hn::Set(df, 1.0f) - taps.ax, by = hn::Set(df, 1.0f) - taps.ay;
   VF rgb[3];
   for (int c = 0; c < 3; ++c) {
-    const VF bottom = fetch(i0, j0, c) * bx + fetch(i1, j0, c) * ax;
-    const VF top = fetch(i0, j1, c) * bx + fetch(i1, j1, c) * ax;
-    rgb[c] = bottom * by + top * ay;
+    const VF bottom = fetch(taps.i0, taps.j0, c) * bx + fetch(taps.i1, taps.j0, c) * taps.ax;
+    const VF top = fetch(taps.i0, taps.j1, c) * bx + fetch(taps.i1, taps.j1, c) * taps.ax;
+    rgb[c] = bottom * by + top * taps.ay;
   }
   return {rgb[0], rgb[1], rgb[2]};
 }
@@ -159,7 +193,7 @@ HWY_INLINE V3 sample_rgb(DF df, const TextureLevelView& level, TextureFilter fil
 // sample_trilinear at λ = texture_lod: GL_LINEAR on level 0 where λ ≤ 0 (or NaN), else the
 // bilinear samples of the two levels around λ (clamped to the chain) mixed by its fraction.
 // Lanes may sit on different levels: each level the vector needs is sampled for all lanes and
-// kept where it is a lane's lower or upper level. Lanes too far for sample_rgb set `far`.
+// kept where it is a lane's lower or upper level. Lanes too far for texel_taps set `far`.
 HWY_INLINE V3 sample_trilinear_rgb(DF df, const TextureView& texture, VF u, VF v, V3 uv_dx,
                                    V3 uv_dy, MF& far) {
   const DI di;
@@ -184,9 +218,9 @@ HWY_INLINE V3 sample_trilinear_rgb(DF df, const TextureView& texture, VF u, VF v
   for (int level = first_level; level <= last_level; ++level) {
     const MF is_lower = hn::RebindMask(df, hn::Eq(lower, hn::Set(di, level)));
     const MF is_upper = hn::RebindMask(df, hn::Eq(upper, hn::Set(di, level)));
-    MF level_far;
-    const V3 rgb = sample_rgb(df, texture.levels[level], TextureFilter::kBilinear, u, v, level_far);
-    far = hn::Or(far, hn::And(hn::Or(is_lower, is_upper), level_far));
+    const TexelTaps taps = texel_taps(df, texture.levels[level], TextureFilter::kBilinear, u, v);
+    const V3 rgb = fetch_rgb(df, texture.levels[level], TextureFilter::kBilinear, taps);
+    far = hn::Or(far, hn::And(hn::Or(is_lower, is_upper), taps.far));
     a = select(is_lower, rgb, a);
     b = select(is_upper, rgb, b);
   }
@@ -418,6 +452,14 @@ void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const 
     const V3 position = interpolate(df, world, 3, vertex, b);
     V3 normal = interpolate(df, normals, 3, vertex, b);
     const V3 uv = interpolate(df, uvs, 2, vertex, b);
+    // Level 0's taps, for nearest and bilinear filtering, asked for now and read after the lights.
+    const bool single_level = material.map_kd >= 0 && !lod;
+    TexelTaps taps{};
+    if (single_level) {
+      const TextureLevelView& level = d.textures[material.map_kd].levels[0];
+      taps = texel_taps(df, level, d.filter, uv.x, uv.y);
+      prefetch_taps(df, level, d.filter, taps);
+    }
 
     // The surface frame: unit normal (towards the viewer for back faces) and unit v.
     const VF length = hn::Sqrt(dot(normal, normal));
@@ -496,7 +538,8 @@ void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const 
         uv_dy = interpolate(df, uvs, 2, vertex, db_dy);
         rgb = sample_trilinear_rgb(df, texture, uv.x, uv.y, uv_dx, uv_dy, far);
       } else {
-        rgb = sample_rgb(df, texture.levels[0], d.filter, uv.x, uv.y, far);
+        rgb = fetch_rgb(df, texture.levels[0], d.filter, taps);
+        far = taps.far;
       }
       if (!hn::AllFalse(df, far)) {
         alignas(64) float u[kMaxLanes], v[kMaxLanes], r[kMaxLanes], g[kMaxLanes], bl[kMaxLanes];
