@@ -89,7 +89,7 @@ uint64_t frame_bytes(const RenderOptions& o, const SceneData* scene) {
     bytes += grid * (uint64_t(o.msaa) * sizeof(float) + sizeof(glm::vec3));
   if (scene && o.shadows == ShadowMode::kMap) {
     const uint64_t tiles = uint64_t(o.shadow_map_size + kShadowTile - 1) / kShadowTile;
-    const uint64_t face = tiles * tiles * kShadowTile * kShadowTile * sizeof(float);
+    const uint64_t face = (tiles * tiles + 1) * kShadowTile * kShadowTile * sizeof(float);
     for (const Light& light : scene->lights)
       bytes += face * (light.type == LightType::kPoint ? 6 : 1);
   }

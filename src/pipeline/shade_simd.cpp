@@ -296,38 +296,55 @@ HWY_INLINE VF shadow_visibility_simd(DF df, const ShadowMapView& map, V3 p, V3 n
     const VI one = hn::Set(di, 1);
     const VI i0 = hn::Sub(ci, one), i2 = hn::Add(ci, one), j0 = hn::Sub(cj, one),
              j2 = hn::Add(cj, one);
-    auto same_tile = [](VI a, VI b) { return hn::Eq(hn::ShiftRight<6>(a), hn::ShiftRight<6>(b)); };
-    static_assert(kShadowTile == 64, "tile of a texel: >> 6");
-    const auto inside =
+    static_assert(kShadowTile == 64, "tile of a texel: >> 6, and its place in the tile: & 63");
+    // Where texel (i, j) is stored: its tile's first texel (tile_offset: an undrawn tile reads
+    // the extra tile of depth 1, which any lookup finds lit), then its place in the tile.
+    const VI mask63 = hn::Set(di, 63), tiles_x = hn::Set(di, view.tiles_x);
+    auto tile_of = [&](VI i, VI j) {
+      return hn::Add(hn::Mul(hn::ShiftRight<6>(j), tiles_x), hn::ShiftRight<6>(i));
+    };
+    auto in_tile = [&](VI i, VI j) {
+      return hn::Add(hn::ShiftLeft<6>(hn::And(j, mask63)), hn::And(i, mask63));
+    };
+    const auto on_map_block =
         hn::And(hn::And(hn::Gt(i0, hn::Set(di, -1)), hn::Gt(j0, hn::Set(di, -1))),
-                hn::And(hn::And(hn::Lt(i2, hn::Set(di, size)), hn::Lt(j2, hn::Set(di, size))),
-                        hn::And(same_tile(i0, i2), same_tile(j0, j2))));
-    const MF gathered = hn::And(on_map, hn::RebindMask(df, inside));
+                hn::And(hn::Lt(i2, hn::Set(di, size)), hn::Lt(j2, hn::Set(di, size))));
+    const auto same_tile = hn::And(hn::Eq(hn::ShiftRight<6>(i0), hn::ShiftRight<6>(i2)),
+                                   hn::Eq(hn::ShiftRight<6>(j0), hn::ShiftRight<6>(j2)));
+    // All nine taps on the map: read here. Taps beyond the face's edge: the scalar lookup.
+    const MF gathered = hn::And(on_map, hn::RebindMask(df, on_map_block));
     scalar = hn::Or(scalar, hn::AndNot(gathered, on_map));
     if (hn::AllFalse(df, gathered)) continue;
-    // Which tile each lane's block lies in, and whether anything was drawn there.
-    const VI tile = hn::IfThenElseZero(
-        hn::RebindMask(di, gathered),
-        hn::Add(hn::Mul(hn::ShiftRight<6>(j0), hn::Set(di, view.tiles_x)), hn::ShiftRight<6>(i0)));
-    alignas(64) int32_t tiles[kMaxLanes], drawn[kMaxLanes];
-    hn::Store(tile, di, tiles);
-    for (size_t lane = 0; lane < hn::Lanes(df); ++lane) drawn[lane] = view.tile_drawn[tiles[lane]];
-    const MF read =
-        hn::And(gathered, hn::RebindMask(df, hn::Ne(hn::Load(di, drawn), hn::Zero(di))));
-    const VI base = hn::IfThenElseZero(
-        hn::RebindMask(di, read),
-        hn::Add(hn::ShiftLeft<12>(tile), hn::Add(hn::ShiftLeft<6>(hn::And(j0, hn::Set(di, 63))),
-                                                 hn::And(i0, hn::Set(di, 63)))));
-    VF count = hn::Zero(df);
     const VF unit = hn::Set(df, 1.0f);
+    // Blocks in one tile, as lit_3x3_inside: its offset once, then three rows of three.
+    const auto one_tile = hn::And(hn::RebindMask(di, gathered), same_tile);
+    const VI block_tile = hn::IfThenElseZero(one_tile, tile_of(i0, j0));
+    const VI base = hn::IfThenElseZero(
+        one_tile, hn::Add(hn::GatherIndex(di, view.tile_offset, block_tile), in_tile(i0, j0)));
+    VF count = hn::Zero(df);
     for (int dj = 0; dj < 3; ++dj)
       for (int di_ = 0; di_ < 3; ++di_) {
         const VF tap =
             hn::GatherIndex(df, view.depth, hn::Add(base, hn::Set(di, dj * kShadowTile + di_)));
         count = count + hn::IfThenElseZero(hn::Ge(tap, depth), unit);
       }
-    // lit_3x3_inside's count over 9; an undrawn tile is 9 of 9.
-    visibility = hn::IfThenElse(read, count / hn::Set(df, 9.0f), visibility);
+    // Blocks across a tile edge: each tap's own tile, as lit() reads it.
+    const auto across = hn::AndNot(same_tile, hn::RebindMask(di, gathered));
+    if (!hn::AllFalse(di, across)) {
+      VF across_count = hn::Zero(df);
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di_ = -1; di_ <= 1; ++di_) {
+          const VI i = hn::Add(ci, hn::Set(di, di_)), j = hn::Add(cj, hn::Set(di, dj));
+          const VI tile = hn::IfThenElseZero(across, tile_of(i, j));
+          const VI at = hn::IfThenElseZero(
+              across, hn::Add(hn::GatherIndex(di, view.tile_offset, tile), in_tile(i, j)));
+          const VF tap = hn::GatherIndex(df, view.depth, at);
+          across_count = across_count + hn::IfThenElseZero(hn::Ge(tap, depth), unit);
+        }
+      count = hn::IfThenElse(hn::RebindMask(df, across), across_count, count);
+    }
+    // The count of lit taps over 9, as shadow_visibility.
+    visibility = hn::IfThenElse(gathered, count / hn::Set(df, 9.0f), visibility);
   }
   if (!hn::AllFalse(df, scalar)) {
     alignas(64) float qx[kMaxLanes], qy[kMaxLanes], qz[kMaxLanes], v[kMaxLanes];

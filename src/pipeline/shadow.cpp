@@ -46,10 +46,17 @@ void prepare_face(const SceneData& scene, const RenderOptions& options, const Sh
   // tiles that some triangle touches are cleared and drawn (ShadowFace::tile_drawn).
   static_assert(kShadowTile == kTileSize);
   face.tiles_x = work.bins.tiles_x;
-  face.depth.resize(work.bins.triangles.size() * kTilePixels);
-  face.tile_drawn.resize(work.bins.triangles.size());
-  for (size_t tile = 0; tile < work.bins.triangles.size(); ++tile)
+  const size_t tiles = work.bins.triangles.size();
+  if (face.depth.size() != (tiles + 1) * kTilePixels) {
+    face.depth.resize((tiles + 1) * kTilePixels);
+    std::fill_n(&face.depth[tiles * kTilePixels], kTilePixels, 1.0f);  // the undrawn tiles' depth
+  }
+  face.tile_drawn.resize(tiles);
+  face.tile_offset.resize(tiles);
+  for (size_t tile = 0; tile < tiles; ++tile) {
     face.tile_drawn[tile] = !work.bins.triangles[tile].empty();
+    face.tile_offset[tile] = int32_t((face.tile_drawn[tile] ? tile : tiles) * kTilePixels);
+  }
 }
 
 // Appends the drawn tiles of `face` (drawn as work.faces[index]).

@@ -75,8 +75,11 @@ ShadowMapView shadow_map_view(const ShadowMap& map) {
   view.face_count = int(map.faces.size());
   for (int f = 0; f < view.face_count && f < 6; ++f) {
     const ShadowFace& face = map.faces[f];
-    view.faces[f] = {face.view_projection, face.forward,           face.right,  face.up,
-                     face.depth.data(),    face.tile_drawn.data(), face.tiles_x};
+    view.faces[f] = {
+        face.view_projection, face.forward,
+        face.right,           face.up,
+        face.depth.data(),    face.tile_drawn.data(),
+        face.tiles_x,         face.tile_offset.empty() ? nullptr : face.tile_offset.data()};
   }
   return view;
 }

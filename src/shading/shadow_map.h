@@ -37,6 +37,10 @@ struct ShadowFace {
   // One flag per kShadowTile × kShadowTile tile: whether anything was drawn there. Tiles no
   // triangle touches are neither cleared nor drawn, and read as "nothing" (depth 1).
   std::vector<uint8_t> tile_drawn;
+  // Where each tile's texels start in `depth`: its own for a drawn tile, else the extra tile
+  // after the last, which holds depth 1, so that a lookup reads any tile without asking first
+  // whether it was drawn (the SIMD shading's gathers).
+  std::vector<int32_t> tile_offset;
   int tiles_x = 0;
 };
 constexpr int kShadowTile = 64;  // = the raster's tile size (pipeline/frame_data.h kTileSize)
@@ -58,6 +62,7 @@ struct ShadowFaceView {
   const float* depth = nullptr;
   const uint8_t* tile_drawn = nullptr;
   int tiles_x = 0;
+  const int32_t* tile_offset = nullptr;  // ShadowFace::tile_offset, or null (CUDA's maps)
 };
 struct ShadowMapView {
   LightType type = LightType::kPoint;
