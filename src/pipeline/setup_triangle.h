@@ -200,11 +200,18 @@ FACET_HD inline SnappedVertex snap_vertex(const glm::vec4& c,
                                           const SetupParams& view) {
   using namespace setup_detail;
   SnappedVertex v;
-  v.outside = 0;
-  for (int p = 0; p < 6; ++p) v.outside |= unsigned(glm::dot(planes.frustum[p], c) < 0.0f) << p;
-  for (int p = 0; p < 4; ++p) v.outside |= unsigned(glm::dot(planes.guard[p], c) < 0.0f) << (6 + p);
-  for (int i = 0; i < 4; ++i)
-    if (!std::isfinite(c[i])) v.outside |= kNotFinite;
+  // glm::dot(plane, c) < 0 for each plane, written out: glm sums (p.x·x + p.y·y) + (p.z·z +
+  // p.w·w), and a plane has one ±1 and one w coefficient, so for finite c its zero products add
+  // nothing and the dot product is the one sum below, bit for bit (up to the sign of a zero,
+  // which `< 0` does not see). A non-finite c is culled whatever the bits say.
+  const float gx_w = planes.guard[0].w * c.w, gy_w = planes.guard[2].w * c.w;
+  v.outside = unsigned(c.x + c.w < 0.0f) | unsigned(c.w - c.x < 0.0f) << 1 |
+              unsigned(c.y + c.w < 0.0f) << 2 | unsigned(c.w - c.y < 0.0f) << 3 |
+              unsigned(c.z + c.w < 0.0f) << 4 | unsigned(c.w - c.z < 0.0f) << 5 |
+              unsigned(gx_w - c.x < 0.0f) << 6 | unsigned(c.x + gx_w < 0.0f) << 7 |
+              unsigned(gy_w - c.y < 0.0f) << 8 | unsigned(c.y + gy_w < 0.0f) << 9;
+  if (!(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w)))
+    v.outside |= kNotFinite;
   bool representable;
   const ScreenVertex s =
       to_screen(c, glm::vec3(0.0f), float(view.width), float(view.height), representable);
