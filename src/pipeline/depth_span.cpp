@@ -125,17 +125,16 @@ void DepthMinBlock(const DepthBlock& b, float* HWY_RESTRICT depths, size_t strid
   depth_block<false>(b, depths, nullptr, stride, 0);
 }
 
-// DepthRows' walk: one vector (or, on narrower targets, a few) per row of kRowSpanColumns.
-template <bool kIds>
+// DepthRows' walk: one vector (or, on narrower targets, a few) per row of kColumns.
+template <bool kIds, int kColumns>
 HWY_INLINE void depth_rows(const DepthRows& b, float* HWY_RESTRICT depths,
                            uint32_t* HWY_RESTRICT ids, size_t stride, uint32_t id) {
-  using RowTag = hn::CappedTag<float, kRowSpanColumns>;
+  using RowTag = hn::CappedTag<float, kColumns>;
   const RowTag df;
   const hn::RebindToSigned<RowTag> di;
   const hn::RebindToUnsigned<RowTag> du;
-  constexpr int kLanes =
-      HWY_LANES(float) < kRowSpanColumns ? int(HWY_LANES(float)) : kRowSpanColumns;
-  constexpr int kVectors = kRowSpanColumns / kLanes;
+  constexpr int kLanes = HWY_LANES(float) < kColumns ? int(HWY_LANES(float)) : kColumns;
+  constexpr int kVectors = kColumns / kLanes;
   hn::Vec<decltype(di)> ramp[3][kVectors];
   hn::Vec<RowTag> slope[kVectors];
   hn::Mask<RowTag> in_range[kVectors];
@@ -177,11 +176,17 @@ HWY_INLINE void depth_rows(const DepthRows& b, float* HWY_RESTRICT depths,
 
 void DepthTestRows(const DepthRows& b, float* HWY_RESTRICT depths, uint32_t* HWY_RESTRICT ids,
                    size_t stride, uint32_t id) {
-  depth_rows<true>(b, depths, ids, stride, id);
+  if (b.narrow)
+    depth_rows<true, kNarrowColumns>(b, depths, ids, stride, id);
+  else
+    depth_rows<true, kRowSpanColumns>(b, depths, ids, stride, id);
 }
 
 void DepthMinRows(const DepthRows& b, float* HWY_RESTRICT depths, size_t stride) {
-  depth_rows<false>(b, depths, nullptr, stride, 0);
+  if (b.narrow)
+    depth_rows<false, kNarrowColumns>(b, depths, nullptr, stride, 0);
+  else
+    depth_rows<false, kRowSpanColumns>(b, depths, nullptr, stride, 0);
 }
 
 const char* TargetName() {

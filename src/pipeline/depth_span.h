@@ -41,11 +41,15 @@ void depth_min_block(const DepthBlock& block, float* depths, size_t stride);
 // DepthBlock.
 constexpr int kRowSpanColumns = 64;
 constexpr int32_t kRowSpanMaxStep = (int32_t(1) << 30) / kRowSpanColumns;
+// A narrow span's columns all lie within its first kNarrowColumns: its rows are read and
+// written kNarrowColumns at a time, one vector on AVX-512, whatever the tile column it starts at.
+constexpr int kNarrowColumns = 16;
 struct DepthRows {
   int64_t edge[3];    // biased edge values at the centre of pixel (column 0, row 0)
   int64_t step_y[3];  // per row
   int32_t step_x[3];  // per column: |step_x| < kRowSpanMaxStep
   uint64_t columns;   // bit j: column j lies in the range the walk covers
+  bool narrow;        // columns only below kNarrowColumns
   int rows;           // 1..kTileSize
   // Row r's depth is (z_ref + dz_dy · float(y_offset + 256·r)), depth_row's; pixel j adds
   // dz_dx · float(x_offset + 256·j), then depth_offset.

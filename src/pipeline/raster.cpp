@@ -12,12 +12,13 @@
 namespace facet {
 namespace {
 
-// The part of one-sample triangle t in the tile's [x0, x1] × [y0, y1] as a DepthRows over whole
-// rows of the tile, when its edges step little enough for 32-bit lanes (depth_span.h).
-// rows.rows = 0: nothing of t in the rectangle.
+// The part of one-sample triangle t in the tile's [x0, x1] × [y0, y1] as a DepthRows from column
+// first_x, when its edges step little enough for 32-bit lanes (depth_span.h): a narrow span
+// where t is at most kNarrowColumns wide there, else whole rows of the tile. rows.rows = 0:
+// nothing of t in the rectangle.
 static_assert(kRowSpanColumns == kTileSize, "a row span is a row of the tile");
 bool row_span(const TriangleSetup& t, int x0, int y0, int x1, int y1, const SamplePattern& pattern,
-              DepthRows& rows) {
+              DepthRows& rows, int& first_x) {
   for (int k = 0; k < 3; ++k)
     if (std::abs(int64_t(t.a[k]) * kSubpixelScale) >= kRowSpanMaxStep) return false;
   const int tile_x0 = x0;
@@ -27,7 +28,10 @@ bool row_span(const TriangleSetup& t, int x0, int y0, int x1, int y1, const Samp
   y1 = std::min(y1, t.max_y);
   rows.rows = 0;
   if (x0 > x1 || y0 > y1) return true;
-  const int64_t px = int64_t(tile_x0) * kSubpixelScale + kSubpixelScale / 2;
+  rows.narrow = x1 - x0 < kNarrowColumns;
+  // A narrow span starts at t's first column, or as far right as keeps it inside the tile.
+  first_x = rows.narrow ? std::min(x0, tile_x0 + kTileSize - kNarrowColumns) : tile_x0;
+  const int64_t px = int64_t(first_x) * kSubpixelScale + kSubpixelScale / 2;
   const int64_t py = int64_t(y0) * kSubpixelScale + kSubpixelScale / 2;
   const int64_t ox = pattern.offset[0][0] * kSampleUnit, oy = pattern.offset[0][1] * kSampleUnit;
   for (int k = 0; k < 3; ++k) {
@@ -35,7 +39,7 @@ bool row_span(const TriangleSetup& t, int x0, int y0, int x1, int y1, const Samp
     rows.step_y[k] = int64_t(t.b[k]) * kSubpixelScale;
     rows.step_x[k] = t.a[k] * kSubpixelScale;
   }
-  rows.columns = (~uint64_t(0) >> (63 - (x1 - tile_x0))) & (~uint64_t(0) << (x0 - tile_x0));
+  rows.columns = (~uint64_t(0) >> (63 - (x1 - first_x))) & (~uint64_t(0) << (x0 - first_x));
   rows.rows = y1 - y0 + 1;
   rows.z_ref = t.z_ref;
   rows.dz_dy = t.dz_dy;
@@ -56,8 +60,9 @@ void rasterize_tile_triangle(uint32_t id, const TriangleSetup& t, int x0, int y0
                              DepthRowSpan&& depth_row_span) {
   if (pattern.count == 1 && !(t.flags & kAlphaTested)) {
     DepthRows rows;
-    if (row_span(t, x0, y0, x1, y1, pattern, rows)) {
-      if (rows.rows > 0) depth_row_span(x0, std::max(y0, t.min_y), rows);
+    int first_x;
+    if (row_span(t, x0, y0, x1, y1, pattern, rows, first_x)) {
+      if (rows.rows > 0) depth_row_span(first_x, std::max(y0, t.min_y), rows);
       return;
     }
   }

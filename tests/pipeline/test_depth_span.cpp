@@ -81,7 +81,7 @@ TEST(DepthBlock, EveryTargetMatchesTheScalarPath) {
 }
 
 // The row kernel against the exact int64 test, with edge values far beyond 32 bits (clamped by
-// the kernel) and steps up to its limit, on every target.
+// the kernel) and steps up to its limit, whole rows and narrow ones, on every target.
 TEST(DepthRows, EveryTargetMatchesTheScalarPath) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<float> unit(0.0f, 1.0f);
@@ -105,6 +105,8 @@ TEST(DepthRows, EveryTargetMatchesTheScalarPath) {
         b.step_y[k] = step_y(rng) >> (7 * scale + 6);
       }
       b.columns = trial % 5 == 0 ? ~uint64_t(0) : rng() & rng();
+      b.narrow = trial % 2 == 1;  // then only the first kNarrowColumns may be taken
+      if (b.narrow) b.columns &= (uint64_t(1) << kNarrowColumns) - 1;
       b.rows = rows(rng);
       b.z_ref = unit(rng);
       b.dz_dy = (unit(rng) - 0.5f) * 1e-5f;
