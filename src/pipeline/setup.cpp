@@ -5,6 +5,7 @@
 
 #include "parallel/parallel_for.h"
 #include "pipeline/setup_triangle.h"
+#include "pipeline/snap_simd.h"
 #include "pipeline/stages.h"
 
 namespace facet {
@@ -48,14 +49,13 @@ SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTria
                       std::vector<TriangleSetup>& out,
                       std::vector<TriangleAttributes>& attributes) {
   const SetupParams params = setup_params(view);
-  const setup_detail::ClipPlanes planes(params);
   std::vector<SnappedVertex>& snapped = chunks.snapped;
   snapped.resize(vertices.clip.size());
   constexpr size_t kVertexChunk = 4096;
   parallel_for(int((snapped.size() + kVertexChunk - 1) / kVertexChunk), threads, [&](int c) {
     const size_t end = std::min(snapped.size(), (size_t(c) + 1) * kVertexChunk);
-    for (size_t v = size_t(c) * kVertexChunk; v < end; ++v)
-      snapped[v] = snap_vertex(vertices.clip[v], planes, params);
+    const size_t begin = size_t(c) * kVertexChunk;
+    snap_vertices(&vertices.clip[begin], end - begin, params, &snapped[begin]);
   });
   if (threads <= 1) {
     // One worker sets up straight into the frame's arrays: no chunks to join.
