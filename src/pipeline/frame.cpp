@@ -181,7 +181,7 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
     stats.triangles_after_cull = counts.after_cull;
     stats.triangles_after_clip = counts.after_clip;
     since = Clock::now();
-    run_bin(triangles_, view, threads, bins_);
+    run_bin(triangles_, setup_chunks_.ranges, view, threads, bins_);
     stats.bin_ms = elapsed_ms(since);
   };
   bool geometry_done = false;
@@ -274,7 +274,8 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
       return;
     }
     if (options.seed_method)
-      run_raster_tile_every_triangle(triangles_, view.width, view.height, samples);
+      run_raster_tile_every_triangle(triangles_, setup_chunks_.ranges, view.width, view.height,
+                                     samples);
     else
       run_raster_tile(tile, bins_, triangles_, shading, view.width, view.height, samples);
     add_since(scratch.raster_ns, since);

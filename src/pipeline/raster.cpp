@@ -130,23 +130,25 @@ void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleS
   }
 }
 
-void run_raster_tile_every_triangle(const std::vector<TriangleSetup>& triangles, int width,
-                                    int height, const TileSamples& out) {
+void run_raster_tile_every_triangle(const std::vector<TriangleSetup>& triangles,
+                                    const std::vector<PieceRange>& ranges, int width, int height,
+                                    const TileSamples& out) {
   const int x1 = std::min(out.x0 + kTileSize, width), y1 = std::min(out.y0 + kTileSize, height);
   const SamplePattern pattern = sample_pattern(1);
   for (int y = out.y0; y < y1; ++y) {
     for (int x = out.x0; x < x1; ++x) {
       uint32_t nearest = kNoTriangle;
       float nearest_depth = 1.0f;
-      for (uint32_t id = 0; id < triangles.size(); ++id) {
-        const TriangleSetup& t = triangles[id];
-        if (!sample_coverage(t, x, y, pattern)) continue;
-        const float z = depth_in_row(t, depth_row(t, y), x);
-        if (z < nearest_depth) {
-          nearest_depth = z;
-          nearest = id;
+      for (const PieceRange& range : ranges)
+        for (uint32_t id = range.begin; id < range.end; ++id) {
+          const TriangleSetup& t = triangles[id];
+          if (!sample_coverage(t, x, y, pattern)) continue;
+          const float z = depth_in_row(t, depth_row(t, y), x);
+          if (z < nearest_depth) {
+            nearest_depth = z;
+            nearest = id;
+          }
         }
-      }
       out.ids[out.pixel(x, y)] = nearest;
       out.depth[out.pixel(x, y)] = nearest_depth;
     }

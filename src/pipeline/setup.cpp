@@ -1,6 +1,6 @@
 // Setup stage: SourceTriangles in clip space → TriangleSetups ready to rasterize, by
 // setup_snapped_triangle (pipeline/setup_triangle.h): every vertex snapped once, then the
-// triangles in chunks on the worker threads, joined in submission order.
+// triangles in chunks on the worker threads, each into a region of the output of its own.
 #include <algorithm>
 
 #include "parallel/parallel_for.h"
@@ -11,12 +11,11 @@
 namespace facet {
 namespace {
 
+// Sets up triangles [begin, end), handing each piece to put(setup, attributes) in order.
+template <typename Put>
 SetupCounts setup_range(const VertexBuffer& vertices, const std::vector<SnappedVertex>& snapped,
                         const std::vector<SourceTriangle>& triangles, const SetupParams& params,
-                        uint32_t begin, uint32_t end, std::vector<TriangleSetup>& out,
-                        std::vector<TriangleAttributes>& out_attributes) {
-  out.clear();
-  out_attributes.clear();
+                        uint32_t begin, uint32_t end, Put&& put) {
   SetupCounts counts;
   for (uint32_t t = begin; t < end; ++t) {
     const SourceTriangle& tri = triangles[t];
@@ -28,13 +27,10 @@ SetupCounts setup_range(const VertexBuffer& vertices, const std::vector<SnappedV
     bool survived;
     const int n = setup_snapped_triangle(clip, corner, tri.mirrored, tri.alpha_tested, t, params,
                                          pieces, attributes, survived);
-    for (int k = 0; k < n; ++k) {
-      out.push_back(pieces[k]);
-      out_attributes.push_back(attributes[k]);
-    }
+    for (int k = 0; k < n; ++k) put(pieces[k], attributes[k]);
     counts.after_cull += survived;
+    counts.after_clip += n;
   }
-  counts.after_clip = out.size();
   return counts;
 }
 
@@ -57,38 +53,76 @@ SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTria
     const size_t begin = size_t(c) * kVertexChunk;
     snap_vertices(&vertices.clip[begin], end - begin, params, &snapped[begin]);
   });
+  std::vector<PieceRange>& ranges = chunks.ranges;
+  ranges.clear();
   if (threads <= 1) {
-    // One worker sets up straight into the frame's arrays: no chunks to join.
-    return setup_range(vertices, snapped, triangles, params, 0, uint32_t(triangles.size()), out,
-                       attributes);
+    // One worker sets up straight into the frame's arrays, one range.
+    out.clear();
+    attributes.clear();
+    const SetupCounts counts =
+        setup_range(vertices, snapped, triangles, params, 0, uint32_t(triangles.size()),
+                    [&](const TriangleSetup& piece, const TriangleAttributes& a) {
+                      out.push_back(piece);
+                      attributes.push_back(a);
+                    });
+    ranges.push_back({0, uint32_t(out.size())});
+    return counts;
   }
-  constexpr uint32_t kChunk = 1024;
-  const int count = int((triangles.size() + kChunk - 1) / kChunk);
+  const int count = int((triangles.size() + kSetupChunk - 1) / kSetupChunk);
   if (int(chunks.chunks.size()) < count) chunks.chunks.resize(count);
+  // Sized, not filled: TriangleSetup and TriangleAttributes construct as nothing.
+  out.resize(size_t(count) * kSetupRegion);
+  attributes.resize(out.size());
   parallel_for(count, threads, [&](int c) {
-    uint32_t begin = uint32_t(c) * kChunk;
-    uint32_t end = uint32_t(std::min<size_t>(triangles.size(), size_t(begin) + kChunk));
+    const uint32_t begin = uint32_t(c) * kSetupChunk;
+    const uint32_t end = uint32_t(std::min<size_t>(triangles.size(), size_t(begin) + kSetupChunk));
     SetupChunks::Chunk& chunk = chunks.chunks[c];
-    chunk.counts = setup_range(vertices, snapped, triangles, params, begin, end, chunk.pieces,
-                               chunk.attributes);
+    TriangleSetup* region = &out[size_t(c) * kSetupRegion];
+    TriangleAttributes* region_attributes = &attributes[size_t(c) * kSetupRegion];
+    chunk.in_region = 0;
+    chunk.overflow.clear();
+    chunk.overflow_attributes.clear();
+    chunk.counts = setup_range(vertices, snapped, triangles, params, begin, end,
+                               [&](const TriangleSetup& piece, const TriangleAttributes& a) {
+                                 if (chunk.in_region < kSetupRegion) {
+                                   region[chunk.in_region] = piece;
+                                   region_attributes[chunk.in_region++] = a;
+                                 } else {
+                                   chunk.overflow.push_back(piece);
+                                   chunk.overflow_attributes.push_back(a);
+                                 }
+                               });
   });
-  // Joined in chunk order, the pieces keep submission order: ids are the same for any thread
-  // count.
   SetupCounts total;
-  std::vector<size_t>& offset = chunks.offsets;
-  offset.assign(count + 1, 0);
+  bool overflowed = false;
   for (int c = 0; c < count; ++c) {
-    total.after_cull += chunks.chunks[c].counts.after_cull;
-    offset[c + 1] = offset[c] + chunks.chunks[c].pieces.size();
-  }
-  out.resize(offset[count]);
-  attributes.resize(offset[count]);
-  parallel_for(count, threads, [&](int c) {
     const SetupChunks::Chunk& chunk = chunks.chunks[c];
-    std::copy(chunk.pieces.begin(), chunk.pieces.end(), out.begin() + offset[c]);
-    std::copy(chunk.attributes.begin(), chunk.attributes.end(), attributes.begin() + offset[c]);
-  });
-  total.after_clip = out.size();
+    total.after_cull += chunk.counts.after_cull;
+    total.after_clip += chunk.counts.after_clip;
+    overflowed = overflowed || !chunk.overflow.empty();
+    const uint32_t first = uint32_t(c) * kSetupRegion;
+    if (chunk.in_region > 0) ranges.push_back({first, first + chunk.in_region});
+  }
+  if (!overflowed) return total;
+  // Some chunk's pieces did not fit its region: join them all, in submission order, into one
+  // range (the joined arrays keep their storage from frame to frame).
+  std::vector<TriangleSetup>& joined = chunks.joined;
+  std::vector<TriangleAttributes>& joined_attributes = chunks.joined_attributes;
+  joined.clear();
+  joined_attributes.clear();
+  for (int c = 0; c < count; ++c) {
+    const SetupChunks::Chunk& chunk = chunks.chunks[c];
+    const size_t first = size_t(c) * kSetupRegion;
+    joined.insert(joined.end(), out.begin() + first, out.begin() + first + chunk.in_region);
+    joined_attributes.insert(joined_attributes.end(), attributes.begin() + first,
+                             attributes.begin() + first + chunk.in_region);
+    joined.insert(joined.end(), chunk.overflow.begin(), chunk.overflow.end());
+    joined_attributes.insert(joined_attributes.end(), chunk.overflow_attributes.begin(),
+                             chunk.overflow_attributes.end());
+  }
+  out.swap(joined);
+  attributes.swap(joined_attributes);
+  ranges.assign(1, {0, uint32_t(out.size())});
   return total;
 }
 

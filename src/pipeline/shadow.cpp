@@ -39,7 +39,7 @@ void prepare_face(const SceneData& scene, const RenderOptions& options, const Sh
   run_vertex(scene, view, threads, work.vertices, work.sources);
   run_setup(work.vertices, work.sources, view, threads, work.setup_chunks, work.triangles,
             work.attributes);
-  run_bin(work.triangles, view, threads, work.bins);
+  run_bin(work.triangles, work.setup_chunks.ranges, view, threads, work.bins);
   work.alpha = make_shading_data(scene, work.vertices, work.sources, work.attributes,
                                  shared.texture_views, view, options.filter, options.anisotropy);
   // Drawn straight into the face's own storage (kept from the last frame), tile by tile; only

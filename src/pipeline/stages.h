@@ -41,28 +41,46 @@ void run_vertex(const SceneData& scene, const FrameView& view, int threads, Vert
                 std::vector<SourceTriangle>& triangles);
 
 // setup.cpp: culls, clips against near/far and the guard band, snaps and builds edge and
-// interpolation equations. Chunks of triangles are set up on `threads` threads into `chunks`
-// (scratch kept between frames) and joined in submission order.
+// interpolation equations. Chunks of triangles are set up on `threads` threads, each into a
+// region of the output arrays of its own (scratch kept between frames in `chunks`).
+//
+// The slots of the output arrays that hold pieces, as [begin, end) ranges in submission order:
+// with one worker, one range; with several, chunk c's pieces stay where it wrote them, from slot
+// c · kSetupRegion on, so that no join copies them (the copy, of arrays far larger than the
+// cache, took a fifth of a large scene's setup on two threads). The rest of each region is never
+// written nor read: every later stage reads pieces by the ids the bins hold. A chunk with more
+// pieces than its region (heavy clipping) keeps the rest aside, and then the pieces are joined
+// into one range after all.
+struct PieceRange {
+  uint32_t begin, end;
+};
 struct SetupChunks {
-  // One chunk's output. A cache line of its own: the vectors' headers change with every piece
-  // appended, and two workers appending to neighbouring chunks would otherwise pass the line
-  // between their cores piece after piece (measured: the setup did not scale at all).
+  // One chunk's output. A cache line of its own: the counts and vector headers change with every
+  // piece, and two workers writing neighbouring chunks would otherwise pass the line between
+  // their cores piece after piece (measured: the setup did not scale at all).
   struct alignas(64) Chunk {
-    std::vector<TriangleSetup> pieces;
-    std::vector<TriangleAttributes> attributes;
+    uint32_t in_region = 0;               // pieces written to the chunk's region
+    std::vector<TriangleSetup> overflow;  // and those beyond it
+    std::vector<TriangleAttributes> overflow_attributes;
     SetupCounts counts;
   };
   std::vector<Chunk> chunks;
-  std::vector<size_t> offsets;
   std::vector<SnappedVertex> snapped;  // snap_vertex of every vertex
+  std::vector<PieceRange> ranges;      // run_setup's output: where the pieces are
+  std::vector<TriangleSetup> joined;   // the join's arrays, swapped with the output
+  std::vector<TriangleAttributes> joined_attributes;
 };
+constexpr uint32_t kSetupChunk = 1024;   // triangles per chunk
+constexpr uint32_t kSetupRegion = 1152;  // slots per chunk: a piece each, and an eighth more
 SetupParams setup_params(const FrameView& view);
 SetupCounts run_setup(const VertexBuffer& vertices, const std::vector<SourceTriangle>& triangles,
                       const FrameView& view, int threads, SetupChunks& chunks,
                       std::vector<TriangleSetup>& out, std::vector<TriangleAttributes>& attributes);
 
-// bin.cpp: sorts triangle ids into 64×64 tiles, keeping submission order per tile, on up to
-// `threads` threads.
+// bin.cpp: sorts the ids of the pieces in `ranges` into 64×64 tiles, keeping submission order
+// per tile, on up to `threads` threads; without ranges, every triangle.
+void run_bin(const std::vector<TriangleSetup>& triangles, const std::vector<PieceRange>& ranges,
+             const FrameView& view, int threads, TileBins& bins);
 void run_bin(const std::vector<TriangleSetup>& triangles, const FrameView& view, int threads,
              TileBins& bins);
 
@@ -80,9 +98,11 @@ ShadingData make_shading_data(const SceneData& scene, const VertexBuffer& vertic
 void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleSetup>& triangles,
                      const ShadingData& alpha, int width, int height, const TileSamples& out);
 // raster.cpp: the seed renderer's method, for `facet bench --seed-method` only: every pixel of
-// the tile tested against every triangle of the frame, at the pixel centre, one sample.
-void run_raster_tile_every_triangle(const std::vector<TriangleSetup>& triangles, int width,
-                                    int height, const TileSamples& out);
+// the tile tested against every triangle of the frame (every piece in `ranges`), at the pixel
+// centre, one sample.
+void run_raster_tile_every_triangle(const std::vector<TriangleSetup>& triangles,
+                                    const std::vector<PieceRange>& ranges, int width, int height,
+                                    const TileSamples& out);
 // shade.cpp: shades one tile: the MSAA-averaged linear colour of each of its pixels, into
 // `linear` (kTilePixels, laid out as the tile's samples).
 struct ShadeInputs {
