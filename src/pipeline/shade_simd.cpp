@@ -309,39 +309,34 @@ HWY_INLINE VF shadow_visibility_simd(DF df, const ShadowMapView& map, V3 p, V3 n
     const auto on_map_block =
         hn::And(hn::And(hn::Gt(i0, hn::Set(di, -1)), hn::Gt(j0, hn::Set(di, -1))),
                 hn::And(hn::Lt(i2, hn::Set(di, size)), hn::Lt(j2, hn::Set(di, size))));
-    const auto same_tile = hn::And(hn::Eq(hn::ShiftRight<6>(i0), hn::ShiftRight<6>(i2)),
-                                   hn::Eq(hn::ShiftRight<6>(j0), hn::ShiftRight<6>(j2)));
     // All nine taps on the map: read here. Taps beyond the face's edge: the scalar lookup.
     const MF gathered = hn::And(on_map, hn::RebindMask(df, on_map_block));
     scalar = hn::Or(scalar, hn::AndNot(gathered, on_map));
     if (hn::AllFalse(df, gathered)) continue;
+    // The block lies in at most four tiles, those of its corners (one, mostly: 16 lanes rarely
+    // all miss a tile edge, so one path serves both). Each tap reads the tile of its column and
+    // row, as lit() does.
+    const auto read = hn::RebindMask(di, gathered);
+    auto corner_offset = [&](VI i, VI j) {
+      return hn::GatherIndex(di, view.tile_offset, hn::IfThenElseZero(read, tile_of(i, j)));
+    };
+    const VI offset[2][2] = {{corner_offset(i0, j0), corner_offset(i2, j0)},
+                             {corner_offset(i0, j2), corner_offset(i2, j2)}};
+    const VI column_tile = hn::ShiftRight<6>(i0), row_tile = hn::ShiftRight<6>(j0);
     const VF unit = hn::Set(df, 1.0f);
-    // Blocks in one tile, as lit_3x3_inside: its offset once, then three rows of three.
-    const auto one_tile = hn::And(hn::RebindMask(di, gathered), same_tile);
-    const VI block_tile = hn::IfThenElseZero(one_tile, tile_of(i0, j0));
-    const VI base = hn::IfThenElseZero(
-        one_tile, hn::Add(hn::GatherIndex(di, view.tile_offset, block_tile), in_tile(i0, j0)));
     VF count = hn::Zero(df);
-    for (int dj = 0; dj < 3; ++dj)
+    for (int dj = 0; dj < 3; ++dj) {
+      const VI j = hn::Add(j0, hn::Set(di, dj));
+      const auto lower = hn::Eq(hn::ShiftRight<6>(j), row_tile);  // the block's first tile row
+      const VI left = hn::IfThenElse(lower, offset[0][0], offset[1][0]);
+      const VI right = hn::IfThenElse(lower, offset[0][1], offset[1][1]);
       for (int di_ = 0; di_ < 3; ++di_) {
+        const VI i = hn::Add(i0, hn::Set(di, di_));
+        const VI tile = hn::IfThenElse(hn::Eq(hn::ShiftRight<6>(i), column_tile), left, right);
         const VF tap =
-            hn::GatherIndex(df, view.depth, hn::Add(base, hn::Set(di, dj * kShadowTile + di_)));
+            hn::GatherIndex(df, view.depth, hn::IfThenElseZero(read, hn::Add(tile, in_tile(i, j))));
         count = count + hn::IfThenElseZero(hn::Ge(tap, depth), unit);
       }
-    // Blocks across a tile edge: each tap's own tile, as lit() reads it.
-    const auto across = hn::AndNot(same_tile, hn::RebindMask(di, gathered));
-    if (!hn::AllFalse(di, across)) {
-      VF across_count = hn::Zero(df);
-      for (int dj = -1; dj <= 1; ++dj)
-        for (int di_ = -1; di_ <= 1; ++di_) {
-          const VI i = hn::Add(ci, hn::Set(di, di_)), j = hn::Add(cj, hn::Set(di, dj));
-          const VI tile = hn::IfThenElseZero(across, tile_of(i, j));
-          const VI at = hn::IfThenElseZero(
-              across, hn::Add(hn::GatherIndex(di, view.tile_offset, tile), in_tile(i, j)));
-          const VF tap = hn::GatherIndex(df, view.depth, at);
-          across_count = across_count + hn::IfThenElseZero(hn::Ge(tap, depth), unit);
-        }
-      count = hn::IfThenElse(hn::RebindMask(df, across), across_count, count);
     }
     // The count of lit taps over 9, as shadow_visibility.
     visibility = hn::IfThenElse(gathered, count / hn::Set(df, 9.0f), visibility);
