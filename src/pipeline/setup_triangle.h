@@ -238,51 +238,15 @@ FACET_HD inline int setup_snapped_triangle(const glm::vec4 clip[3], const Snappe
   // Wholly outside one frustum plane, or with a vertex that has no place on the screen.
   if ((all & kOutsideFrustum) != 0 || (any & kNotFinite) != 0) return 0;
 
-  ScreenVertex screen[kMaxPolygon];
-  int count = 3;
-  if ((any & kOutsideClipped) == 0) {
-    // Inside near, far and the guard band: the corners as snapped.
-    if (any & kUnrepresentable) return 0;
-    for (int k = 0; k < 3; ++k)
-      screen[k] = {corner[k].x, corner[k].y, corner[k].z, corner[k].inv_w,
-                   glm::vec3(k == 0, k == 1, k == 2)};
-  } else {
-    const ClipPlanes planes(view);
-    ClipPoint polygon[kMaxPolygon], scratch[kMaxPolygon];
-    for (int k = 0; k < 3; ++k) {
-      polygon[k].clip = clip[k];
-      polygon[k].bary = glm::vec3(k == 0, k == 1, k == 2);
-    }
-    auto clip_against = [&](glm::vec4 plane) {
-      bool needed = false;
-      for (int k = 0; k < count; ++k) needed = needed || glm::dot(plane, polygon[k].clip) < 0.0f;
-      if (!needed) return;
-      count = clip_polygon(polygon, count, plane, scratch);
-      for (int k = 0; k < count; ++k) polygon[k] = scratch[k];
-    };
-    clip_against(planes.frustum[4]);  // near: z ≥ -w, which also makes w ≥ near > 0
-    clip_against(planes.frustum[5]);  // far
-    for (const glm::vec4& plane : planes.guard) clip_against(plane);
-    if (count < 3) return 0;
-    bool representable = true;
-    for (int k = 0; k < count; ++k) {
-      bool point_representable;
-      screen[k] = to_screen(polygon[k].clip, polygon[k].bary, float(view.width), float(view.height),
-                            point_representable);
-      representable = representable && point_representable;
-    }
-    if (!representable) return 0;
-  }
-
+  // One triangle of the fan: culled by its snapped area's sign, oriented, set up.
   int pieces = 0;
-  for (int k = 1; k + 1 < count; ++k) {
-    ScreenVertex v[3] = {screen[0], screen[k], screen[k + 1]};
+  auto emit = [&](ScreenVertex v[3]) {
     int64_t area2 = (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[2].x - v[0].x) * (v[1].y - v[0].y);
-    if (area2 == 0) continue;  // degenerate: covers nothing
+    if (area2 == 0) return;  // degenerate: covers nothing
     // Counter-clockwise in NDC (y up) is a negative area with y down; mirroring flips it.
-    bool front = (area2 < 0) != mirrored;
+    const bool front = (area2 < 0) != mirrored;
     if ((view.cull == CullMode::kBack && !front) || (view.cull == CullMode::kFront && front))
-      continue;
+      return;
     if (area2 < 0) {
       const ScreenVertex swap = v[1];
       v[1] = v[2];
@@ -293,6 +257,47 @@ FACET_HD inline int setup_snapped_triangle(const glm::vec4 clip[3], const Snappe
     if (build_setup(v, area2, view, source, !front, alpha_tested, out[pieces],
                     out_attributes[pieces]))
       ++pieces;
+  };
+  if ((any & kOutsideClipped) == 0) {
+    // Inside near, far and the guard band: the corners as snapped, the one triangle.
+    if (any & kUnrepresentable) return 0;
+    ScreenVertex v[3];
+    for (int k = 0; k < 3; ++k)
+      v[k] = {corner[k].x, corner[k].y, corner[k].z, corner[k].inv_w,
+              glm::vec3(k == 0, k == 1, k == 2)};
+    emit(v);
+    return pieces;
+  }
+  const ClipPlanes planes(view);
+  ClipPoint polygon[kMaxPolygon], scratch[kMaxPolygon];
+  int count = 3;
+  for (int k = 0; k < 3; ++k) {
+    polygon[k].clip = clip[k];
+    polygon[k].bary = glm::vec3(k == 0, k == 1, k == 2);
+  }
+  auto clip_against = [&](glm::vec4 plane) {
+    bool needed = false;
+    for (int k = 0; k < count; ++k) needed = needed || glm::dot(plane, polygon[k].clip) < 0.0f;
+    if (!needed) return;
+    count = clip_polygon(polygon, count, plane, scratch);
+    for (int k = 0; k < count; ++k) polygon[k] = scratch[k];
+  };
+  clip_against(planes.frustum[4]);  // near: z ≥ -w, which also makes w ≥ near > 0
+  clip_against(planes.frustum[5]);  // far
+  for (const glm::vec4& plane : planes.guard) clip_against(plane);
+  if (count < 3) return 0;
+  ScreenVertex screen[kMaxPolygon];
+  bool representable = true;
+  for (int k = 0; k < count; ++k) {
+    bool point_representable;
+    screen[k] = to_screen(polygon[k].clip, polygon[k].bary, float(view.width), float(view.height),
+                          point_representable);
+    representable = representable && point_representable;
+  }
+  if (!representable) return 0;
+  for (int k = 1; k + 1 < count; ++k) {
+    ScreenVertex v[3] = {screen[0], screen[k], screen[k + 1]};
+    emit(v);
   }
   return pieces;
 }
