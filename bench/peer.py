@@ -66,12 +66,22 @@ def features(reference):
     return ", ".join(parts)
 
 
+# A row whose facet frame takes under SHORT_MS is timed again, on both sides, over at least
+# SHORT_FRAMES frames after SHORT_WARMUP: a median of a few frames of a few milliseconds is mostly
+# the machine's noise (seed.json: 2.8 to 3.4 ms over 3 to 10 frames, in runs minutes apart).
+SHORT_MS, SHORT_FRAMES, SHORT_WARMUP = 10.0, 50, 5
+
+
 def compare(build, scene, frames, warmup, threads, extra=()):
     """One row: facet and llvmpipe on the same scene and options, back to back.
 
     Returns (row, reference JSON); row has scene, size, triangles, features, facet_ms, llvmpipe_ms,
-    ratio (facet/llvmpipe, below 1: facet is faster) and facet's stage medians."""
+    ratio (facet/llvmpipe, below 1: facet is faster), facet's stage medians and the frames and
+    warm-up both sides had."""
     f = facet_bench(build, scene, frames, warmup, threads, extra)
+    if f["median_ms"] < SHORT_MS and frames < SHORT_FRAMES:
+        frames, warmup = SHORT_FRAMES, max(warmup, SHORT_WARMUP)
+        f = facet_bench(build, scene, frames, warmup, threads, extra)
     r = reference_bench(build, scene, frames, warmup, threads, extra)
     if (f["width"], f["height"]) != (r["width"], r["height"]):
         raise BenchError(f"{scene}: facet drew {f['width']}x{f['height']}, the reference "
@@ -80,7 +90,8 @@ def compare(build, scene, frames, warmup, threads, extra=()):
            "triangles": f["triangles"], "features": features(r), "facet_ms": f["median_ms"],
            "llvmpipe_ms": r["median_ms"], "ratio": f["median_ms"] / r["median_ms"],
            "facet_min_ms": f["min_ms"], "llvmpipe_min_ms": r["min_ms"],
-           "facet_stages_ms": f.get("stages_median_ms", {})}
+           "facet_stages_ms": f.get("stages_median_ms", {}), "frames": frames,
+           "warmup": warmup}
     return row, r
 
 
