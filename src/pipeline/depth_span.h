@@ -32,7 +32,8 @@ void depth_test_block(const DepthBlock& block, float* depths, uint32_t* ids, siz
 void depth_min_block(const DepthBlock& block, float* depths, size_t stride);
 
 // The rows of a one-sample triangle within its tile, whole rows of the tile (kRowSpanColumns
-// pixels) in vectors of 32-bit lanes: a small triangle costs a vector per row, where the block
+// pixels), or kNarrowColumns of them for a narrow triangle, in vectors of 32-bit lanes: a small
+// triangle costs a vector per row, where the block
 // walk would test every 8×8 block its box touches (four for a few pixels across a block corner).
 // Each row's edge values are exact in int64; the lanes add j·step_x (j < kRowSpanColumns) in 32
 // bits to the row's value clamped to ±2^30: with |step_x|·(kRowSpanColumns − 1) < 2^30 the sum
