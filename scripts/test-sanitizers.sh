@@ -24,16 +24,20 @@ for job in "${jobs[@]}"; do
   case $job in
     asan)
       build asan
-      # Left out: the two window tests that time key presses against frame rate (a sanitized
+      # Left out: the mutation check of the golden thresholds (it tests the thresholds, not
+      # facet's memory; the release suite runs it), and the two window tests that time key presses against frame rate (a sanitized
       # viewer draws under 1 frame/s). The golden tests run without leak checking: their
       # reference renderer is Mesa's llvmpipe, which leaks a little at exit (facet's own leaks
       # are checked by every other test).
-      ctest --preset asan -j"$(nproc)" --timeout 1200 -LE golden \
+      ctest --preset asan -j"$(nproc)" --timeout 1200 -LE 'golden|mutation' \
         -E '^viewer_(keys|matches_render)$' >"$log" 2>&1 || fail "asan tests failed"
       summary=$(grep -E 'tests passed' "$log")
+      skips=$(scripts/check-skips.sh "$log") || fail "asan: $skips"
       ASAN_OPTIONS=detect_leaks=0 ctest --preset asan -j"$(nproc)" --timeout 1200 -L golden \
         >"$log" 2>&1 || fail "asan golden tests failed"
       echo "asan: $summary; golden: $(grep -E 'tests passed' "$log") in $((SECONDS - start)) s"
+      echo "$skips"
+      scripts/check-skips.sh "$log" || fail "asan golden: unexpected skips"
       ;;
     tsan)
       build tsan

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # README command 2: build everything and run the whole test suite (CTest); non-zero on failure.
-# FACET_REQUIRE_ASSETS=1 makes tests that need ../shared/assets fail instead of skipping.
+# FACET_REQUIRE_ASSETS=1 makes tests that need ../shared/assets fail instead of skipping. The
+# skipped tests are always listed; FACET_REQUIRE_NO_SKIPS=1 (CI) fails on any skip that
+# tests/allowed_skips.txt does not list with its reason.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh
@@ -12,3 +14,4 @@ else
   grep -vE "^ +[0-9]+/[0-9]+ Test +#[0-9]+: .* Passed" "$log"
   exit 1
 fi
+scripts/check-skips.sh "$log"

@@ -19,6 +19,10 @@ endfunction()
 facet_tests(test_io io facet_io)
 facet_tests(test_scene scene facet_scene)
 facet_tests(test_pipeline pipeline facet_pipeline facet)
+# The binaries whose tests bound work by the memory it allocates (support/allocation_counter.h).
+foreach(counted test_io test_pipeline)
+  target_sources(${counted} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support/allocation_counter.cpp)
+endforeach()
 find_package(ZLIB REQUIRED)  # test_hostile deflates its decompression bombs
 facet_tests(test_cli cli facet facet_io nlohmann_json::nlohmann_json ZLIB::ZLIB)
 add_dependencies(test_cli facet_cli)

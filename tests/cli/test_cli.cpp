@@ -260,9 +260,13 @@ TEST_F(CliTest, LimitFlagsApplyToTheDemoScene) {
                      "error: ");
 }
 
-TEST_F(CliTest, FaceCountOverLimitIsRejectedQuickly) {
-  // 10^7 degenerate faces over one vertex: 80 MB that must be refused by the pre-scan, before
-  // any per-triangle allocation, well within a second.
+TEST_F(CliTest, FaceCountOverLimitIsRefusedBeforeAnyTriangleIsBuilt) {
+  // 10^7 degenerate faces over one vertex: 80 MB that the pre-scan must refuse at the first face
+  // over the default limit of 8M, before any per-triangle memory. Bounded by work, not time: the
+  // peak memory, over that of the same refusal of a 13-face file, stays under the file's own
+  // bytes (read whole) and 32 MiB. Parsing the 8M triangles first would add 12 bytes of corner
+  // indices and more per triangle, hundreds of MB, on any machine and in any build.
+  constexpr uint64_t kFileBytes = 8 + 10'000'000ull * 8;
   {
     std::string block;
     for (int i = 0; i < 100'000; ++i) block += "f 1 1 1\n";
@@ -271,9 +275,18 @@ TEST_F(CliTest, FaceCountOverLimitIsRejectedQuickly) {
     for (int i = 0; i < 100; ++i) out << block;
     ASSERT_TRUE(out.good());
   }
-  RunResult r = expect_input_error({"render", "huge.obj", "-o", "out.png"}, "error: huge.obj:");
+  std::string small = "v 0 0 0\n";
+  for (int i = 0; i < 13; ++i) small += "f 1 1 1\n";
+  write("small.obj", small);
+  const RunResult baseline = expect_input_error(
+      {"render", "small.obj", "-o", "out.png", "--max-triangles", "12"}, "error: small.obj:14: ");
+  RunResult r =
+      expect_input_error({"render", "huge.obj", "-o", "out.png"}, "error: huge.obj:8000002: ");
   EXPECT_NE(r.err.find("triangle"), std::string::npos) << r.err;
-  EXPECT_LT(r.cpu_s, 1.0);
+  const double extra_mib = double(r.max_rss_kb - baseline.max_rss_kb) / 1024;
+  std::printf("peak memory %.1f MiB over the 13-face refusal, for a %.1f MiB file\n", extra_mib,
+              double(kFileBytes) / (1 << 20));
+  EXPECT_LT(extra_mib, double(kFileBytes) / (1 << 20) + 32);
   fs::remove(path("huge.obj"));
 }
 

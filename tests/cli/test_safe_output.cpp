@@ -122,16 +122,19 @@ TEST_F(SafeOutput, SigkillNeverLeavesAPartialTarget) {
   ASSERT_NE(old, fresh);
   ASSERT_TRUE(is_complete_png(fresh, 96, 64));
 
-  // Kill delays spread over the whole run (the median of a few), from before the scene is built
-  // to after the rename, and half of them in its last third, where the file is written.
-  std::vector<double> times;
-  for (int i = 0; i < 5; ++i) times.push_back(run(render).wall_s);
-  std::sort(times.begin(), times.end());
-  const double typical_s = times[2];
+  // Kill moments from the measured length of a run, not from a guess at the machine's speed:
+  // the longest of five runs started as the killed ones are (a sanitizer build or a loaded
+  // machine lengthens them all alike), then delays stratified over [0, 1.5 x that], a stratum per
+  // pair of iterations (one with no target, one with the old file) with a random point in it.
+  // So the kills sweep the whole run, scene building, the encode, the write and the rename, and
+  // the upper third of the strata lands after a run of the longest measured length has ended:
+  // both outcomes are hit on any machine, with no timing assumption.
+  double longest_s = 0;
+  for (int i = 0; i < 5; ++i) longest_s = std::max(longest_s, run(render).wall_s);
   const int iterations = facet::test::kSanitizerBuild ? 20 : 200;
+  const int strata = iterations / 2;
   std::mt19937 random(12345);
-  std::uniform_real_distribution<double> anywhere(0.0, typical_s),
-      late(0.65 * typical_s, 1.1 * typical_s);
+  std::uniform_real_distribution<double> within_stratum(0.0, 1.0);
   int absent = 0, kept_old = 0, complete_new = 0, finished = 0, temporaries_left = 0;
   for (int i = 0; i < iterations; ++i) {
     SCOPED_TRACE("iteration " + std::to_string(i));
@@ -139,8 +142,8 @@ TEST_F(SafeOutput, SigkillNeverLeavesAPartialTarget) {
     fs::remove(dir_ / "out.png");
     if (i % 2) std::ofstream(dir_ / "out.png", std::ios::binary) << old;
     const int pid = facet::test::start_facet(render, dir_.string(), io_.string());
-    std::this_thread::sleep_for(
-        std::chrono::duration<double>(i % 4 < 2 ? anywhere(random) : late(random)));
+    const double stratum = (i / 2 + within_stratum(random)) / strata;
+    std::this_thread::sleep_for(std::chrono::duration<double>(stratum * 1.5 * longest_s));
     kill(pid, SIGKILL);
     const facet::test::RunResult r = facet::test::finish_facet(pid, io_.string());
     finished += r.exit_code == 0;
@@ -169,9 +172,9 @@ TEST_F(SafeOutput, SigkillNeverLeavesAPartialTarget) {
   RecordProperty("old", kept_old);
   RecordProperty("new", complete_new);
   std::printf(
-      "%d kills: target absent %d, old %d, complete new %d (%d runs finished first); "
-      "%d temporaries left behind by a kill\n",
-      iterations, absent, kept_old, complete_new, finished, temporaries_left);
+      "%d kills over 0-%.3f s: target absent %d, old %d, complete new %d (%d runs finished "
+      "first); %d temporaries left behind by a kill\n",
+      iterations, 1.5 * longest_s, absent, kept_old, complete_new, finished, temporaries_left);
   // The delays must have hit the run itself, not only before or after it.
   EXPECT_GT(absent + kept_old, iterations / 10);
   EXPECT_GT(complete_new, 0);

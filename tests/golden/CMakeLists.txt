@@ -27,3 +27,9 @@ foreach(i RANGE ${golden_last})
     set_tests_properties(cuda.${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS cuda)
   endif()
 endforeach()
+# The thresholds' own test: deliberately wrong renders of golden scenes must all fail them.
+add_test(NAME golden_mutations
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mutations.py
+                 --facet $<TARGET_FILE:facet_cli> --reference $<TARGET_FILE:facet_reference>
+                 --shared ${FACET_SHARED} --out ${CMAKE_BINARY_DIR}/golden_mutations)
+set_tests_properties(golden_mutations PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS mutation)

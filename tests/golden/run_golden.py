@@ -143,6 +143,55 @@ def check_coverage(entry, scene_path, width, height, samples, expected, actual):
     return ok, result
 
 
+# ---- kind image ---------------------------------------------------------------------------------
+
+def within_image_tolerance(entry, result):
+    """Whether compare.compare's result meets the scene's own thresholds, and those in words."""
+    psnr = math.inf if result["psnr_db"] == "inf" else result["psnr_db"]
+    ok = psnr >= entry["min_psnr"] and result["fraction_over"] <= entry["max_fraction_over"]
+    return ok, (f"PSNR >= {entry['min_psnr']} dB, <= {entry['max_fraction_over']:.3%} "
+                "pixels off by > 5/255")
+
+
+# ---- thresholds from measurement ----------------------------------------------------------------
+
+# Each scene's thresholds sit a stated margin from what facet measures against llvmpipe on the
+# CI machine (recorded beside them as "measured"): 6 dB under its PSNR and twice its share of
+# pixels off by > 5/255 (or, for coverage, of pixels that differ at all), never looser than the
+# old global 38 dB / 0.5% / 0.05%, and never tighter than 0.01% of the pixels, so that a scene
+# measured bit-identical still admits a pixel or two of float rounding. A bit-identical image
+# (PSNR inf) is taken as 76 dB, which puts its threshold at 70 dB: a few pixels off by a few
+# levels, never a moved shadow or a wrong exposure.
+MARGIN_DB, SHARE_FACTOR, SHARE_FLOOR, IDENTICAL_DB = 6.0, 2.0, 1e-4, 76.0
+LOOSEST = {"min_psnr": 38.0, "max_fraction_over": 0.005, "max_fraction_differ": 0.0005}
+
+
+def derived_thresholds(entry, result):
+    if entry.get("kind", "image") == "coverage":
+        share = max(SHARE_FACTOR * result["fraction_differ"], SHARE_FLOOR)
+        return {"max_fraction_differ": round(min(share, LOOSEST["max_fraction_differ"]), 6)}
+    psnr = IDENTICAL_DB if result["psnr_db"] == "inf" else result["psnr_db"]
+    share = max(SHARE_FACTOR * result["fraction_over"], SHARE_FLOOR)
+    return {"min_psnr": max(math.floor((psnr - MARGIN_DB) * 10) / 10, LOOSEST["min_psnr"]),
+            "max_fraction_over": round(min(share, LOOSEST["max_fraction_over"]), 6)}
+
+
+def print_derived(entries, out):
+    """--derive: each test's measured figures and the thresholds they give, as the lines of
+    golden_scenes.json would hold them."""
+    for entry in entries:
+        path = os.path.join(out, entry["name"], "result.json")
+        if not os.path.exists(path):
+            print(f"{entry['name']}: no result (skipped or failed before comparing)")
+            continue
+        with open(path) as f:
+            result = json.load(f)
+        measured = {k: result[k] for k in ("psnr_db", "fraction_over", "fraction_differ")
+                    if k in result}
+        print(json.dumps({"name": entry["name"], "size": result["size"], "measured": measured,
+                          "thresholds": derived_thresholds(entry, result)}))
+
+
 # ---- one test ---------------------------------------------------------------------------------
 
 # --cuda (issue 8): the CUDA backend against facet's own CPU backend, on a machine with a GPU.
@@ -226,7 +275,6 @@ def run_test(entry, args):
     expected, actual = compare.read_png(reference_png), compare.read_png(facet_png)
     result, diff_rows = compare.compare(expected, actual, 5)
     width, height = expected[0], expected[1]
-    psnr = math.inf if result["psnr_db"] == "inf" else result["psnr_db"]
     kind = entry.get("kind", "image")
     if kind == "coverage":
         samples = int(option(flags, "--msaa", "1"))
@@ -235,9 +283,7 @@ def run_test(entry, args):
         tolerance = (f"<= {entry['max_fraction_differ']:.3%} pixels differing, each within "
                      f"{entry['edge_px']:.5f} px of an edge")
     else:
-        ok = psnr >= entry["min_psnr"] and result["fraction_over"] <= entry["max_fraction_over"]
-        tolerance = (f"PSNR >= {entry['min_psnr']} dB, <= {entry['max_fraction_over']:.2%} "
-                     "pixels off by > 5/255")
+        ok, tolerance = within_image_tolerance(entry, result)
     compare.write_png(diff_png, width, height, diff_rows)
     result.update({"name": name, "size": f"{width}x{height}", "pass": ok,
                    "reference_s": round(reference_s, 2), "facet_s": round(facet_s, 2)})
@@ -260,6 +306,9 @@ def main():
     parser.add_argument("--shared", default=os.path.normpath(os.path.join(HERE, "../../../shared")))
     parser.add_argument("--list", default=os.path.join(HERE, "golden_scenes.json"))
     parser.add_argument("--full-size", action="store_true", help="each scene's own image size")
+    parser.add_argument("--derive", action="store_true",
+                        help="with --all: print each test's measured figures and the thresholds "
+                             "they give")
     parser.add_argument("--cuda", action="store_true",
                         help="compare --backend cuda with --backend cpu instead (needs a GPU)")
     which = parser.add_mutually_exclusive_group(required=True)
@@ -270,6 +319,8 @@ def main():
         entries = json.load(f)["tests"]
     if args.all:
         codes = [run_test(entry, args) for entry in entries]
+        if args.derive:
+            print_derived(entries, args.out)
         return 1 if 1 in codes else 0
     chosen = [entry for entry in entries if entry["name"] == args.name]
     if not chosen:

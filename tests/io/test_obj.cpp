@@ -1,9 +1,9 @@
 // Tests of facet's own OBJ/MTL parser: the statement forms and their errors on small files written
-// here, the limits (a 10^7-face file is rejected quickly), and every OBJ under ../shared/assets,
-// which must load with its documented triangle count or fail with an InputError.
+// here, the limits (a 10^7-face file is refused before its triangles are allocated), and every OBJ
+// under ../shared/assets, which must load with its documented triangle count or fail with an
+// InputError.
 #include <gtest/gtest.h>
 
-#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -12,6 +12,7 @@
 #include <string>
 
 #include "io/obj_loader.h"
+#include "support/allocation_counter.h"
 #include "support/test_support.h"
 
 namespace facet {
@@ -425,29 +426,32 @@ TEST(ObjLoader, TriangleLimitCountsTriangulatedFaces) {
   }
 }
 
-// A limit check, not a benchmark: 10^7 faces (~80 MB) must be refused by the pre-scan long
-// before a parse would finish or allocate 10^7 triangles.
-TEST(ObjLoader, TenMillionFacesAreRejectedQuickly) {
+// A limit check, bounded by work rather than time: 10^7 faces (~80 MB) must be refused by the
+// pre-scan at the first face over the limit, before anything per triangle is allocated. All
+// that the refusal may allocate is the file's own bytes (read whole) and 1 MiB besides; the
+// parse's vectors would take 12 bytes of corners and more per triangle, ~100 MB reserved for 8M.
+TEST(ObjLoader, TenMillionFacesAreRefusedBeforeAnyTriangleIsAllocated) {
   const std::string dir = facet::test::scratch_dir("obj_ten_million");
   std::string content = "v 0 0 0\n";
   const std::string face = "f 1 1 1\n";
   content.reserve(content.size() + face.size() * 10'000'000);
   for (int i = 0; i < 10'000'000; ++i) content += face;
   const std::string path = write_file(dir, "big.obj", content);
+  const uint64_t file_bytes = content.size();
   content.clear();
   content.shrink_to_fit();
   Diagnostics diagnostics;
-  // Processor time, not wall time: the check is about the work done, not the machine's load.
-  const std::clock_t start = std::clock();
+  facet::test::Counting counting;
   try {
     load(path, diagnostics);
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     EXPECT_TRUE(contains(e.what(), "big.obj:8000002: more than 8000000 triangles")) << e.what();
   }
-  const double seconds = double(std::clock() - start) / CLOCKS_PER_SEC;
-  std::cout << "  rejected in " << seconds << " s of processor time\n";
-  EXPECT_LT(seconds, 1.0);
+  const facet::test::AllocationCount allocated = counting.count();
+  std::cout << "  refused after allocating " << allocated.bytes << " bytes for a " << file_bytes
+            << "-byte file\n";
+  EXPECT_LT(allocated.bytes, file_bytes + (1u << 20));
   fs::remove(path);
 }
 

@@ -1,77 +1,13 @@
 // Issue 5: "steady-state rendering allocates nothing per frame". This binary's operator new
-// counts every allocation made while a test has counting on; a renderer that has drawn a scene
-// once must draw it again — every stage, shadow maps rebuilt, worker threads included — without
-// one.
+// counts every allocation made while a test has counting on (support/allocation_counter.h); a
+// renderer that has drawn a scene once must draw it again — every stage, shadow maps rebuilt,
+// worker threads included — without one.
 #include <gtest/gtest.h>
-
-#include <atomic>
-#include <cstdlib>
-#include <new>
 
 #include "facet/facet.h"
 #include "shading/ray_shadows.h"
+#include "support/allocation_counter.h"
 #include "support/test_support.h"
-
-namespace {
-
-std::atomic<bool> counting{false};
-std::atomic<long> allocations{0};
-
-void* allocate(std::size_t size, std::size_t alignment) {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1);
-  if (size == 0) size = 1;
-  void* p = alignment > alignof(std::max_align_t)
-                ? std::aligned_alloc(alignment, (size + alignment - 1) / alignment * alignment)
-                : std::malloc(size);
-  return p;
-}
-
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (void* p = allocate(size, 0)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void* operator new(std::size_t size, std::align_val_t alignment) {
-  if (void* p = allocate(size, std::size_t(alignment))) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size, std::align_val_t alignment) {
-  return operator new(size, alignment);
-}
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  return allocate(size, 0);
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  return allocate(size, 0);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
 
 namespace facet::test {
 namespace {
@@ -81,11 +17,9 @@ long allocations_in_steady_state(Scene& scene, int warmup = 2, int frames = 3) {
   Renderer renderer;
   Framebuffer out;
   for (int i = 0; i < warmup; ++i) renderer.render(scene, out);
-  allocations = 0;
-  counting = true;
+  Counting counting;
   for (int i = 0; i < frames; ++i) renderer.render(scene, out);
-  counting = false;
-  return allocations.load();
+  return counting.count().allocations;
 }
 
 // The demo at width × height on 2 threads.
@@ -104,12 +38,11 @@ TEST(SteadyState, DemoWithShadowMapsAndMsaaAllocatesNothing) {
   scene.options().shadow_map_size = 256;
   EXPECT_EQ(allocations_in_steady_state(scene), 0);
   // The counter does count: a new renderer's first frame allocates its buffers.
-  counting = true;
+  Counting counting;
   Renderer fresh;
   Framebuffer out;
   fresh.render(scene, out);
-  counting = false;
-  EXPECT_GT(allocations.load(), 0);
+  EXPECT_GT(counting.count().allocations, 0);
 }
 
 TEST(SteadyState, SupersampledAnisotropicAllocatesNothing) {
