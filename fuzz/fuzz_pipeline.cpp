@@ -108,7 +108,10 @@ int pipeline(const uint8_t* data, size_t size) {
   o.shadows = ShadowMode(in.choice(kRayShadowsAvailable ? 3 : 2));
   o.shadow_map_size = 16 << in.choice(3);
   o.cache_shadows = in.choice(2);
-  o.threads = 1;
+  // Two workers, not one: the thread pool, the shadow faces prepared a face per worker and,
+  // once SSAA makes several tiles, the tile pass run in parallel (their results are the same as
+  // one worker's, so the input still decides everything).
+  o.threads = 2;
   o.exposure = in.choice(4) == 0 ? in.number() : 1.0f;
   o.background = in.array3();
 

@@ -14,7 +14,7 @@
 namespace facet::fuzz {
 
 int obj(const uint8_t* data, size_t size);       // OBJ text, with a fixed a.mtl beside it
-int mtl(const uint8_t* data, size_t size);       // MTL text, its materials built (textures too)
+int mtl(const uint8_t* data, size_t size);       // MTL text parsed, map paths sandbox-checked
 int tga(const uint8_t* data, size_t size);       // decode_tga
 int png(const uint8_t* data, size_t size);       // decode_png (libspng)
 int stb(const uint8_t* data, size_t size);       // decode_stb: JPEG and BMP

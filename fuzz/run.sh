@@ -35,6 +35,13 @@ for target in "${targets[@]}"; do
   [ -n "${dictionary[$target]:-}" ] && flags+=(-dict="${dictionary[$target]}")
   if "$build/fuzz/fuzz_$target" "${flags[@]}" "$found" "fuzz/corpus/$target" >"$log" 2>&1; then
     runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
+    # A target that exits 0 having run nothing (a missing corpus, a flag it refused) has
+    # fuzzed nothing: that is a failure too.
+    if ! [ "${runs:-0}" -gt 0 ] 2>/dev/null; then
+      tail -n 60 "$log"
+      echo "fuzz_$target: ran no inputs (stat::number_of_executed_units: '${runs}')" >&2
+      exit 1
+    fi
     echo "fuzz_$target: $runs runs in ${seconds} s, no crash"
   else
     tail -n 60 "$log"

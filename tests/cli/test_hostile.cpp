@@ -1,12 +1,15 @@
 // Hostile and malformed input (issue 7), table-driven: each case builds its files in a folder of
 // its own (nothing big is checked in), runs `facet render` there, and expects exit 2, one line
 // "error: ..." naming the file at fault (or no file, where a flag is at fault), no output file,
-// at most 2 s of processor time and, under a 1 GiB address-space limit, no more memory than that.
+// at most 12 times the processor time of a trivial run of the same binary and, under a 1 GiB
+// address-space limit, no more memory than that.
 // Also: --sandbox lets everything inside its folder through.
 #include <sys/stat.h>
 #include <unistd.h>
 #include <zlib.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -464,13 +467,31 @@ std::set<std::string> listing(const fs::path& dir) {
   return names;
 }
 
-TEST(Hostile, EveryCaseIsACleanErrorWithinTwoSecondsAndOneGiB) {
+TEST(Hostile, EveryCaseIsACleanErrorWithBoundedWorkAndOneGiB) {
   const fs::path root = facet::test::scratch_dir("hostile");
   const std::vector<Case> cases = hostile_cases(root);
   ASSERT_GE(cases.size(), 40u);
-  // In a sanitizer build the address space cannot be capped (ASan reserves terabytes) and
-  // everything runs several times slower: the memory and time budgets are the release build's.
-  const double cpu_budget_s = facet::test::kSanitizerBuild ? 30.0 : 2.0;
+  // The processor time of each case is bounded by that of a trivial input run by the same
+  // binary, not by seconds: the demo at 64x48 (scene building, seven 2048² shadow faces, the
+  // encode; 0.17 s in a release build on the 2-core development machine, where the costliest
+  // case takes 0.5 s). A quadratic loader or a decoder that inflates a bomb costs tens to
+  // hundreds of times that, on a slow machine or a sanitizer build alike. The least of three
+  // runs, since a loaded machine only ever adds to it.
+  const fs::path trivial = root / "trivial";
+  fs::create_directories(trivial);
+  double trivial_cpu_s = 1e9;
+  for (int i = 0; i < 3; ++i) {
+    const facet::test::RunResult r = facet::test::run_facet(
+        {"render", "demo", "--size", "64x48", "-o", "out.png"}, trivial.string(), trivial.string());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    trivial_cpu_s = std::min(trivial_cpu_s, r.cpu_s);
+  }
+  constexpr double kTrivialRuns = 12;
+  const double cpu_budget_s = kTrivialRuns * trivial_cpu_s;
+  std::printf("processor time budget per case: %.0f x %.3f s = %.2f s\n", kTrivialRuns,
+              trivial_cpu_s, cpu_budget_s);
+  // In a sanitizer build the address space cannot be capped (ASan reserves terabytes): the
+  // memory budget is the release build's.
   facet::test::RunOptions options;
   options.address_space_bytes = facet::test::kSanitizerBuild ? 0 : 1ull << 30;
   std::ofstream table(root / "results.md");

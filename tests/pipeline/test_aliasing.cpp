@@ -1,6 +1,8 @@
 // Texture aliasing against ground truth: a checkerboard floor running to the horizon, rendered with
 // 32×32 supersampling, is the reference; at one sample per pixel, trilinear filtering must be
-// closer to it than bilinear, and 16× anisotropic closer than trilinear (RMSE in linear space).
+// closer to it than bilinear, and 16× anisotropic closer than trilinear (RMSE in linear space),
+// each at the RMSE the README quotes, within ±0.002: enough for float rounding between SIMD
+// targets, far less than the step to the next filter or a changed LOD bias.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -51,6 +53,10 @@ TEST(Aliasing, BetterFiltersAreCloserToSupersampledGroundTruth) {
   RecordProperty("rmse_anisotropic16", std::to_string(anisotropic));
   EXPECT_LT(trilinear, bilinear);
   EXPECT_LT(anisotropic, trilinear);
+  constexpr double kTolerance = 0.002;
+  EXPECT_NEAR(bilinear, 0.1860, kTolerance);
+  EXPECT_NEAR(trilinear, 0.0734, kTolerance);
+  EXPECT_NEAR(anisotropic, 0.0320, kTolerance);
 }
 
 }  // namespace
