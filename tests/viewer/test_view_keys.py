@@ -4,7 +4,9 @@ xdotool, the window focused first: XSendEvent keys are ignored by SDL, PITFALLS.
 captured from outside between the steps. Checks: holding W moves the camera forward (the red
 sphere's pixel area grows), a left arrow turns the view (the sphere's centroid moves right),
 the shadow key turns shadows off (pixels that were in shadow get brighter, almost none get
-darker), and Esc ends the process with exit code 0.
+darker), and Esc ends the process with exit code 0. A key is held for at least the time the
+step needs on a fast build and then until the capture shows the motion, so a slower machine or
+build (fewer, longer frames: camera motion is time-based) passes as long as its viewer moves.
 
   test_view_keys.py FACET OUT_DIR
 """
@@ -16,6 +18,21 @@ import time
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import window_test as wt  # noqa: E402
+
+
+def hold_until(xvfb, window, key, at_least_s, moved, timeout=60):
+    """Holds `key` down for `at_least_s`, then until a capture satisfies `moved`, and releases
+    it. The timeout is a hang guard, not a speed requirement."""
+    wt.xdotool(xvfb, "keydown", key)
+    try:
+        time.sleep(at_least_s)
+        deadline = time.monotonic() + timeout
+        while not moved(wt.capture(xvfb, window)):
+            if time.monotonic() > deadline:
+                return
+            time.sleep(0.1)
+    finally:
+        wt.xdotool(xvfb, "keyup", key)
 
 
 def main():
@@ -38,9 +55,7 @@ def main():
                 wt.fail(f"window is {start[0]}x{start[1]}, not 640x360")
             area0, (cx0, cy0) = wt.red_stats(start)
 
-            wt.xdotool(xvfb, "keydown", "w")
-            time.sleep(0.4)
-            wt.xdotool(xvfb, "keyup", "w")
+            hold_until(xvfb, window, "w", 0.4, lambda image: wt.red_stats(image)[0] > 1.25 * area0)
             time.sleep(0.3)
             forward = wt.settled_capture(xvfb, window, accept=has_sphere)
             wt.save_ppm(os.path.join(out_dir, "1_forward.ppm"), forward)
@@ -49,9 +64,8 @@ def main():
             if not area1 > 1.25 * area0:
                 wt.fail(f"holding W did not move the camera forward (area {area0} -> {area1})")
 
-            wt.xdotool(xvfb, "keydown", "Left")
-            time.sleep(0.2)
-            wt.xdotool(xvfb, "keyup", "Left")
+            hold_until(xvfb, window, "Left", 0.2,
+                       lambda image: wt.red_stats(image)[1][0] - cx1 > 25)
             time.sleep(0.3)
             turned = wt.settled_capture(xvfb, window, accept=has_sphere)
             wt.save_ppm(os.path.join(out_dir, "2_turned.ppm"), turned)
