@@ -25,8 +25,9 @@ for job in "${jobs[@]}"; do
     asan)
       build asan
       # Left out: the mutation check of the golden thresholds (it tests the thresholds, not
-      # facet's memory; the release suite runs it), and the two window tests that time key presses against frame rate (a sanitized
-      # viewer draws under 1 frame/s). The golden tests run without leak checking: their
+      # facet's memory; the release suite runs it), and the two window tests that drive the
+      # viewer (a sanitized viewer draws under 1 frame/s, and their waits are hang guards sized
+      # for a release build). The golden tests run without leak checking: their
       # reference renderer is Mesa's llvmpipe, which leaks a little at exit (facet's own leaks
       # are checked by every other test).
       ctest --preset asan -j"$(nproc)" --timeout 1200 -LE 'golden|mutation' \
