@@ -19,7 +19,6 @@ sys.dont_write_bytecode = True
 import run_golden  # noqa: E402  (beside this file)
 from run_golden import compare  # noqa: E402
 
-# (golden test, what is wrong, how): a list of facet flags, or a function that edits the scene.
 def wider_fov(scene):
     scene.setdefault("camera", {})
     scene["camera"]["fov_y"] = scene["camera"].get("fov_y", 60) + 0.5
@@ -29,6 +28,7 @@ def drop_first_light(scene):
     scene["lights"] = scene["lights"][1:]
 
 
+# (golden test, what is wrong, how): a list of facet flags, or a function that edits the scene.
 # Every entry changes the picture: ray shadows in shadow_point (one square over a plane) give
 # the same image as its 1024 map, so that scene's shadow mistakes are a halved map and none.
 MUTATIONS = [
@@ -99,9 +99,7 @@ def main():
     for index, (name, wrong, how) in enumerate(MUTATIONS):
         entry = entries[name]
         scene = run_golden.input_path(entry, args.shared)
-        flags = list(entry.get("args", []))
-        if "ci_size" in entry:
-            flags += ["--size", entry["ci_size"]]
+        flags = run_golden.render_flags(entry)
         out = os.path.join(args.out, name)
         os.makedirs(out, exist_ok=True)
         if name not in references:  # one reference render per scene

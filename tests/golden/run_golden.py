@@ -59,6 +59,14 @@ def input_path(entry, shared):
     return text if os.path.isabs(text) else os.path.join(HERE, text)
 
 
+def render_flags(entry, full_size=False):
+    """The flags both renderers get for a test: its own args, then its CI size unless full."""
+    flags = list(entry.get("args", []))
+    if not full_size and "ci_size" in entry:
+        flags += ["--size", entry["ci_size"]]
+    return flags
+
+
 def option(args, flag, default):
     return args[args.index(flag) + 1] if flag in args else default
 
@@ -243,10 +251,7 @@ def run_test(entry, args):
     out = os.path.join(args.out, name)
     os.makedirs(out, exist_ok=True)
     scene = input_path(entry, args.shared)
-    flags = list(entry.get("args", []))
-    full = args.full_size or os.environ.get("FACET_GOLDEN_FULL") == "1"
-    if not full and "ci_size" in entry:
-        flags += ["--size", entry["ci_size"]]
+    flags = render_flags(entry, args.full_size or os.environ.get("FACET_GOLDEN_FULL") == "1")
     if args.cuda:
         return run_cuda_test(entry, args, scene, flags, out)
     reference_png = os.path.join(out, "reference.png")
