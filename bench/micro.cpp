@@ -315,7 +315,7 @@ void BM_ShadeTile(benchmark::State& state) {
   run_raster_tile(0, t.bins, t.triangles, shading, kTileSize, kTileSize, tile);
   int covered = 0;
   for (uint32_t id : ids) covered += id != kNoTriangle;
-  const ShadeInputs inputs{shading, &t.triangles, glm::vec3(0.0f), nullptr};
+  const ShadeInputs inputs{shading, &t.triangles, glm::vec3(0.0f), ShadowSource{}};
   std::vector<glm::vec3> linear(kTilePixels);
   for (auto _ : state) {
     if (simd) {

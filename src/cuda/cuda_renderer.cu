@@ -31,6 +31,7 @@
 #include "pipeline/stages.h"
 #include "shading/bvh.h"
 #include "shading/shadow_ray.h"
+#include "shading/shadow_source.h"
 
 namespace facet {
 namespace {
@@ -271,24 +272,13 @@ __global__ void __launch_bounds__(kRasterThreads)
   }
 }
 
-// What the shade kernel's visibility V_i reads, per shadow mode.
-struct ShadowInputs {
-  ShadowMode mode;
-  const ShadowMapView* maps;  // per light (map)
-  BvhView bvh;                // ray
-  float ray_offset;
-  const glm::vec2* uvs;  // the scene's, for the alpha test of BVH hits
-  const uint32_t* indices;
-  const uint32_t* triangle_material;
-};
-
 struct ShadeKernelInputs {
   ShadingData data;
   const TriangleSetup* setups;
   const uint32_t* ids;
   int width, height, samples;
   glm::vec3 background;
-  ShadowInputs shadows;
+  ShadowSource shadows;
 };
 
 __global__ void shade_kernel(ShadeKernelInputs in, glm::vec3* linear) {
@@ -297,22 +287,20 @@ __global__ void shade_kernel(ShadeKernelInputs in, glm::vec3* linear) {
   if (x >= in.width || y >= in.height) return;
   const size_t pixel = size_t(y) * in.width + x;
   const uint32_t* ids = in.ids + pixel * in.samples;
-  const ShadowInputs& sh = in.shadows;
   const ShadingData& d = in.data;
-  auto visibility = [&](int light, glm::vec3 p, glm::vec3 n) -> float {
-    if (sh.mode == ShadowMode::kMap)
-      return shadow_visibility(sh.maps[light], shadow_lookup_point(sh.maps[light], p, n));
-    if (sh.mode == ShadowMode::kRay) {
-      ShadowRay ray;
-      if (!shadow_ray(d.lights[light], p, n, sh.ray_offset, ray)) return 1.0f;
-      auto opaque = [&](uint32_t triangle, float u, float v) {
-        const uint32_t* c = sh.indices + size_t(triangle) * 3;
-        return shadow_hit_opaque(d.materials[sh.triangle_material[triangle]], d.textures,
-                                 sh.uvs[c[0]], sh.uvs[c[1]], sh.uvs[c[2]], u, v);
-      };
-      return bvh_occluded(sh.bvh, ray.origin, ray.direction, ray.t_max, opaque) ? 0.0f : 1.0f;
-    }
-    return 1.0f;
+  const BvhShadows& rays = in.shadows.bvh;
+  auto trace_ray = [&](int light, glm::vec3 p, glm::vec3 n) -> float {
+    ShadowRay ray;
+    if (!shadow_ray(d.lights[light], p, n, rays.ray_offset, ray)) return 1.0f;
+    auto opaque = [&](uint32_t triangle, float u, float v) {
+      const uint32_t* c = rays.indices + size_t(triangle) * 3;
+      return shadow_hit_opaque(d.materials[rays.triangle_material[triangle]], d.textures,
+                               rays.uvs[c[0]], rays.uvs[c[1]], rays.uvs[c[2]], u, v);
+    };
+    return bvh_occluded(rays.bvh, ray.origin, ray.direction, ray.t_max, opaque) ? 0.0f : 1.0f;
+  };
+  auto visibility = [&](int light, glm::vec3 p, glm::vec3 n) {
+    return shadow_source_visibility(in.shadows, light, p, n, trace_ray);
   };
   linear[pixel] =
       shade_visible_pixel(d, in.setups, ids, in.samples, x, y, in.background, visibility);
@@ -757,21 +745,22 @@ FrameStats CudaRenderer::render(const SceneData& s, const Camera& camera,
   const size_t grid_pixels = size_t(view.width) * view.height;
   d.linear.resize(grid_pixels);
   const glm::vec3 background(options.background[0], options.background[1], options.background[2]);
-  ShadowInputs shadow_inputs{shadows ? options.shadows : ShadowMode::kOff,
-                             d.shadow_views.data(),
-                             d.bvh_valid ? BvhView{d.bvh_nodes.data(), d.bvh_triangles.data(),
-                                                   d.bvh_ids.data(), uint32_t(d.bvh.nodes.size())}
-                                         : BvhView{},
-                             d.ray_offset,
-                             d.scene.uvs.data(),
-                             d.scene.indices.data(),
-                             d.scene.triangle_material.data()};
+  ShadowSource shadow_source;
+  shadow_source.mode = shadows ? options.shadows : ShadowMode::kOff;
+  shadow_source.maps = d.shadow_views.data();
+  if (d.bvh_valid)
+    shadow_source.bvh.bvh = {d.bvh_nodes.data(), d.bvh_triangles.data(), d.bvh_ids.data(),
+                             uint32_t(d.bvh.nodes.size())};
+  shadow_source.bvh.ray_offset = d.ray_offset;
+  shadow_source.bvh.uvs = d.scene.uvs.data();
+  shadow_source.bvh.indices = d.scene.indices.data();
+  shadow_source.bvh.triangle_material = d.scene.triangle_material.data();
   if (pass.pieces == 0) {
     background_kernel<<<blocks_for(grid_pixels, kThreads), kThreads>>>(grid_pixels, background,
                                                                        d.linear.data());
   } else {
     const ShadeKernelInputs in{data,        pass.setups.data(), d.ids.data(), view.width,
-                               view.height, view.samples,       background,   shadow_inputs};
+                               view.height, view.samples,       background,   shadow_source};
     const dim3 block(16, 16), grid(blocks_for(view.width, 16), blocks_for(view.height, 16));
     shade_kernel<<<grid, block>>>(in, d.linear.data());
   }

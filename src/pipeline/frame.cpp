@@ -12,16 +12,11 @@
 #include <thread>
 
 #include "core/float_mode.h"
+#include "core/stopwatch.h"
 #include "parallel/parallel_for.h"
 
 namespace facet {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double elapsed_ms(Clock::time_point since) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
-}
 
 glm::vec3 to_vec3(const Vec3& v) {
   return {v[0], v[1], v[2]};
@@ -170,25 +165,21 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
   const FrameView view = camera_view(camera, options);
 
   // The image's vertex, setup and bin stages, on `threads` workers.
+  make_texture_views(scene.textures, texture_views_);
   auto run_geometry = [&](int threads) {
-    Clock::time_point since = Clock::now();
-    run_vertex(scene, view, threads, vertices_, sources_);
-    stats.vertex_ms = elapsed_ms(since);
-    since = Clock::now();
-    const SetupCounts counts =
-        run_setup(vertices_, sources_, view, threads, setup_chunks_, triangles_, attributes_);
-    stats.setup_ms = elapsed_ms(since);
-    stats.triangles_after_cull = counts.after_cull;
-    stats.triangles_after_clip = counts.after_clip;
-    since = Clock::now();
-    run_bin(triangles_, setup_chunks_.ranges, view, threads, bins_);
-    stats.bin_ms = elapsed_ms(since);
+    const GeometryTimes times = run_geometry_pass(scene, view, texture_views_, options.filter,
+                                                  options.anisotropy, threads, image_);
+    stats.vertex_ms = times.vertex_ms;
+    stats.setup_ms = times.setup_ms;
+    stats.bin_ms = times.bin_ms;
+    stats.triangles_after_cull = times.counts.after_cull;
+    stats.triangles_after_clip = times.counts.after_clip;
   };
   bool geometry_done = false;
 
   Clock::time_point t = Clock::now();
   const bool shadows = options.shadows != ShadowMode::kOff && !scene.lights.empty();
-  const ShadowSource* shadow_source = nullptr;
+  ShadowSource shadow_source;
   if (shadows && options.shadows == ShadowMode::kMap) {
     shadow_map_key(scene, options, next_shadow_key_);
     if (!options.cache_shadows || !(next_shadow_key_ == shadow_key_)) {
@@ -202,11 +193,13 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
       for (const ShadowMap& map : shadow_maps_.maps)
         stats.shadow_faces_drawn += int(map.faces.size());
     }
-    shadow_source = &shadow_maps_;
+    shadow_source.mode = ShadowMode::kMap;
+    shadow_source.maps = shadow_maps_.views.data();
   } else if (shadows) {
     // The BVH is kept while the scene's geometry stays the same (RayShadows::update).
     ray_shadows_.update(scene, stats.threads);
-    shadow_source = &ray_shadows_;
+    shadow_source.mode = ShadowMode::kRay;
+    shadow_source.embree = &ray_shadows_;
   }
   stats.shadow_ms = elapsed_ms(t);
   // Run beside the shadow maps, the geometry's stages keep their own times, and the shadow stage
@@ -218,12 +211,10 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
     run_geometry(stats.threads);
   stats.triangles_in = scene.triangle_count();
 
-  const int tiles = bins_.tiles_x * bins_.tiles_y;
-  make_texture_views(scene.textures, texture_views_);
-  const ShadingData shading =
-      make_shading_data(scene, vertices_, sources_, attributes_, texture_views_, view,
-                        options.filter, options.anisotropy);
-  const ShadeInputs inputs{shading, &triangles_, to_vec3(options.background), shadow_source};
+  const TileBins& bins = image_.bins;
+  const std::vector<TriangleSetup>& triangles = image_.triangles;
+  const int tiles = bins.tiles_x * bins.tiles_y;
+  const ShadeInputs inputs{image_.shading, &triangles, to_vec3(options.background), shadow_source};
   prepare_framebuffer(options.width, options.height, options.keep_linear, out);
   const int ssaa = options.ssaa;
   // A tile is rasterized, shaded and resolved by one worker, in that worker's own tile of
@@ -248,7 +239,7 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
   const BackgroundPixel background =
       resolve_in_tile ? resolve_background(inputs.background, ssaa, view.samples, options.exposure)
                       : BackgroundPixel{};
-  order_tiles(bins_, drawn_tiles_, tile_order_);
+  order_tiles(bins, drawn_tiles_, tile_order_);
   for (TileScratch& scratch : tile_scratch_)
     scratch.raster_ns = scratch.shade_ns = scratch.resolve_ns = 0;
   auto add_since = [](int64_t& total, Clock::time_point& since) {
@@ -261,23 +252,23 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
     const int tile = tile_order_[index];
     TileScratch& scratch = tile_scratch_[worker];
     const TileSamples samples =
-        tile_samples(tile, bins_.tiles_x, view.samples, scratch.ids.data(), scratch.depth.data());
+        tile_samples(tile, bins.tiles_x, view.samples, scratch.ids.data(), scratch.depth.data());
     const PixelRect rect{samples.x0 / ssaa, samples.y0 / ssaa,
                          std::min(samples.x0 + kTileSize, view.width) / ssaa,
                          std::min(samples.y0 + kTileSize, view.height) / ssaa};
     Clock::time_point since = Clock::now();
     // Binning is conservative, so a tile with an empty bin holds only background. The seed
     // method, the baseline that knows no bins, tests every pixel of every tile all the same.
-    if (bins_.triangles[tile].empty() && resolve_in_tile && !options.seed_method) {
+    if (bins.triangles[tile].empty() && resolve_in_tile && !options.seed_method) {
       fill_background(background, rect, out);
       add_since(scratch.resolve_ns, since);
       return;
     }
     if (options.seed_method)
-      run_raster_tile_every_triangle(triangles_, setup_chunks_.ranges, view.width, view.height,
+      run_raster_tile_every_triangle(triangles, image_.setup_chunks.ranges, view.width, view.height,
                                      samples);
     else
-      run_raster_tile(tile, bins_, triangles_, shading, view.width, view.height, samples);
+      run_raster_tile(tile, bins, triangles, image_.shading, view.width, view.height, samples);
     add_since(scratch.raster_ns, since);
     run_shade_tile(inputs, view.width, view.height, samples, scratch.linear.data());
     add_since(scratch.shade_ns, since);

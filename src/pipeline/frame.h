@@ -1,7 +1,7 @@
 // Runs the stages of one frame in order and keeps their working memory between frames.
 #pragma once
 
-#include "pipeline/stages.h"
+#include "pipeline/shadow.h"
 #include "shading/ray_shadows.h"
 
 namespace facet {
@@ -13,12 +13,7 @@ class FrameRenderer {
                     Framebuffer& out);
 
  private:
-  VertexBuffer vertices_;
-  std::vector<SourceTriangle> sources_;
-  SetupChunks setup_chunks_;
-  std::vector<TriangleSetup> triangles_;
-  std::vector<TriangleAttributes> attributes_;
-  TileBins bins_;
+  GeometryPass image_;
   // Per worker, the tile it is drawing: samples and shaded colours (kTilePixels each), and its
   // time in each stage of the tile pass. A cache line of its own: written only by its worker.
   struct alignas(64) TileScratch {

@@ -8,6 +8,7 @@
 
 #include "pipeline/shade_simd.h"
 #include "pipeline/stages.h"
+#include "shading/ray_shadows.h"
 
 namespace facet {
 
@@ -33,6 +34,12 @@ ShadingData make_shading_data(const SceneData& scene, const VertexBuffer& vertic
   d.filter = filter;
   d.anisotropy = anisotropy;
   return d;
+}
+
+float cpu_shadow_visibility(const ShadowSource& source, int light, glm::vec3 p, glm::vec3 n) {
+  return shadow_source_visibility(source, light, p, n, [&source](int l, glm::vec3 q, glm::vec3 m) {
+    return source.embree->visibility(size_t(l), q, m);
+  });
 }
 
 namespace {
@@ -104,15 +111,14 @@ class SimdEligibility {
 void run_shade_tile(const ShadeInputs& in, int width, int height, const TileSamples& tile,
                     glm::vec3* linear) {
   const int x1 = std::min(tile.x0 + kTileSize, width), y1 = std::min(tile.y0 + kTileSize, height);
-  const ShadowSource* shadows = in.shadows;
-  auto visibility = [shadows](int light, glm::vec3 p, glm::vec3 n) {
-    return shadows ? shadows->visibility(size_t(light), p, n) : 1.0f;
+  const ShadowSource& shadows = in.shadows;
+  auto visibility = [&shadows](int light, glm::vec3 p, glm::vec3 n) {
+    return cpu_shadow_visibility(shadows, light, p, n);
   };
   const ShadingData& d = in.data;
   const TriangleSetup* triangles = in.triangles->data();
   // The SIMD path takes fragments of the materials it can shade, with shadow maps or none.
-  const auto* maps = dynamic_cast<const ShadowMapSet*>(shadows);
-  if (shadows && !maps) {
+  if (shadows.mode == ShadowMode::kRay) {
     for (int y = tile.y0; y < y1; ++y)
       for (int x = tile.x0; x < x1; ++x) {
         const size_t pixel = tile.pixel(x, y);
@@ -121,7 +127,7 @@ void run_shade_tile(const ShadeInputs& in, int width, int height, const TileSamp
       }
     return;
   }
-  const ShadowMapView* views = maps ? maps->views.data() : nullptr;
+  const ShadowMapView* views = shadows.mode == ShadowMode::kMap ? shadows.maps : nullptr;
   SimdEligibility simd(d);
 
   if (tile.samples == 1) {

@@ -2,10 +2,11 @@
 // vertex, setup, bin and raster stages as the image, in a depth-only mode: one sample per texel,
 // no face culling (both sides of a surface cast), and a slope-scaled depth bias so that a lit
 // surface does not shadow itself.
+#include "pipeline/shadow.h"
+
 #include <algorithm>
 
 #include "parallel/parallel_for.h"
-#include "pipeline/stages.h"
 
 namespace facet {
 
@@ -34,14 +35,9 @@ constexpr size_t kFacesAtOnceTriangles = 16384;
 
 // The stages before the raster, for one face: into `work`, with `threads` workers.
 void prepare_face(const SceneData& scene, const RenderOptions& options, const ShadowMap& map,
-                  ShadowFace& face, int threads, ShadowWork& shared, ShadowFaceWork& work) {
-  const FrameView view = shadow_face_view(map, face);
-  run_vertex(scene, view, threads, work.vertices, work.sources);
-  run_setup(work.vertices, work.sources, view, threads, work.setup_chunks, work.triangles,
-            work.attributes);
-  run_bin(work.triangles, work.setup_chunks.ranges, view, threads, work.bins);
-  work.alpha = make_shading_data(scene, work.vertices, work.sources, work.attributes,
-                                 shared.texture_views, view, options.filter, options.anisotropy);
+                  ShadowFace& face, int threads, ShadowWork& shared, GeometryPass& work) {
+  run_geometry_pass(scene, shadow_face_view(map, face), shared.texture_views, options.filter,
+                    options.anisotropy, threads, work);
   // Drawn straight into the face's own storage (kept from the last frame), tile by tile; only
   // tiles that some triangle touches are cleared and drawn (ShadowFace::tile_drawn).
   static_assert(kShadowTile == kTileSize);
@@ -76,9 +72,9 @@ void raster_drawn_tiles(int threads, int size, ShadowWork& work, int first_face)
             });
   parallel_for(int(work.drawn_tiles.size()), threads, [&](int i) {
     const ShadowWork::DrawnTile drawn = work.drawn_tiles[i];
-    const ShadowFaceWork& face_work = work.faces[drawn.face];
+    const GeometryPass& face_work = work.faces[drawn.face];
     ShadowFace& face = *work.face_list[size_t(first_face + drawn.face)];
-    run_raster_tile(drawn.tile, face_work.bins, face_work.triangles, face_work.alpha, size, size,
+    run_raster_tile(drawn.tile, face_work.bins, face_work.triangles, face_work.shading, size, size,
                     tile_samples(drawn.tile, face.tiles_x, 1, nullptr,
                                  &face.depth[size_t(drawn.tile) * kTilePixels]));
   });

@@ -9,7 +9,7 @@
 #include "pipeline/shade_pixel.h"
 #include "pipeline/vertex_transform.h"
 #include "scene/scene.h"
-#include "shading/shadow_map.h"
+#include "shading/shadow_source.h"
 
 namespace facet {
 
@@ -84,6 +84,28 @@ void run_bin(const std::vector<TriangleSetup>& triangles, const std::vector<Piec
 void run_bin(const std::vector<TriangleSetup>& triangles, const FrameView& view, int threads,
              TileBins& bins);
 
+// geometry_pass.cpp: one pass's geometry — what vertex, setup and bin write for the image or
+// for a shadow face, with their scratch (kept between frames) — and the ShadingData that the
+// raster's alpha test and the shade stage read it through.
+struct GeometryPass {
+  VertexBuffer vertices;
+  std::vector<SourceTriangle> sources;
+  SetupChunks setup_chunks;
+  std::vector<TriangleSetup> triangles;
+  std::vector<TriangleAttributes> attributes;
+  TileBins bins;
+  ShadingData shading;  // over the vectors above and the texture views it was made with
+};
+struct GeometryTimes {
+  double vertex_ms = 0, setup_ms = 0, bin_ms = 0;
+  SetupCounts counts;
+};
+// vertex → setup → bin of `view` on `threads` workers into `pass`, and its ShadingData over
+// `textures` (make_texture_views of the scene's), sampled with `filter` and `anisotropy`.
+GeometryTimes run_geometry_pass(const SceneData& scene, const FrameView& view,
+                                const std::vector<TextureView>& textures, TextureFilter filter,
+                                int anisotropy, int threads, GeometryPass& pass);
+
 // shade.cpp: the ShadingData of a frame or shadow pass, over the views of the scene's textures
 // (make_texture_views).
 ShadingData make_shading_data(const SceneData& scene, const VertexBuffer& vertices,
@@ -109,59 +131,12 @@ struct ShadeInputs {
   ShadingData data;
   const std::vector<TriangleSetup>* triangles;
   glm::vec3 background;
-  const ShadowSource* shadows;  // null: shadows off
+  ShadowSource shadows;
 };
+// V_i as the CPU's shade stage reads it: shadow maps, or Embree's rays (ray_shadows.h).
+float cpu_shadow_visibility(const ShadowSource& source, int light, glm::vec3 p, glm::vec3 n);
 void run_shade_tile(const ShadeInputs& in, int width, int height, const TileSamples& tile,
                     glm::vec3* linear);
-// shadow.cpp: draws the depth of every face of every light's shadow map with the stages above
-// (depth only, no face culling, slope-scaled bias). `work` is scratch reused between frames.
-struct ShadowFaceWork {
-  VertexBuffer vertices;
-  std::vector<SourceTriangle> sources;
-  SetupChunks setup_chunks;
-  std::vector<TriangleSetup> triangles;
-  std::vector<TriangleAttributes> attributes;
-  TileBins bins;
-  ShadingData alpha;  // what the masked raster path samples, into the vectors above
-};
-struct ShadowWork {
-  std::vector<ShadowFaceWork> faces;  // every face's, or one reused face after face
-  struct DrawnTile {
-    int face, tile;  // index into `faces`' order of drawing, and tile of that face
-  };
-  std::vector<DrawnTile> drawn_tiles;
-  std::vector<ShadowFace*> face_list;  // every face of every map, in order
-  std::vector<const ShadowMap*> face_maps;
-  std::vector<int> face_order;  // the order faces are prepared in, costliest first
-  std::vector<TextureView> texture_views;
-};
-// The view a shadow face is drawn with: depth only, one sample per texel, no face culling, and
-// the slope-scaled bias of shading/shadow_map.h.
-FrameView shadow_face_view(const ShadowMap& map, const ShadowFace& face);
-// `alongside` (if any) is work that needs no shadow map: with a scene small enough that the
-// faces are prepared one per worker, it runs on one worker as one more such task, and the call
-// returns true; otherwise it is not run and the call returns false.
-struct AlongsideTask {
-  void (*run)(void* context) = nullptr;
-  void* context = nullptr;
-};
-bool run_shadow_maps(const SceneData& scene, const RenderOptions& options, int threads,
-                     ShadowWork& work, ShadowMapSet& maps, AlongsideTask alongside = {});
-
-// What shadow maps depend on: when two frames' keys are equal, the maps can be reused.
-struct ShadowMapKey {
-  const SceneData* scene = nullptr;
-  int size = 0;
-  TextureFilter filter = TextureFilter::kNearest;  // the alpha test samples with it
-  int anisotropy = 0;
-  std::vector<float> lights;   // type, position, direction and cone of every light
-  std::vector<float> objects;  // model matrix of every object
-  std::vector<const void*> geometry;
-  bool operator==(const ShadowMapKey&) const = default;
-};
-// Into `key`, reusing its storage.
-void shadow_map_key(const SceneData& scene, const RenderOptions& options, ShadowMapKey& key);
-
 // resolve.cpp: averages ssaa×ssaa blocks, applies exposure and sRGB, and writes the nearest
 // covered depth per output pixel, for the output pixels in `rect` of a framebuffer that
 // prepare_framebuffer sized.

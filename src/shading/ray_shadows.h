@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "scene/scene.h"
-#include "shading/shadow_map.h"
 
 #ifndef FACET_HAVE_EMBREE
 #define FACET_HAVE_EMBREE 0
@@ -21,10 +20,10 @@ namespace facet {
 
 constexpr bool kRayShadowsAvailable = FACET_HAVE_EMBREE;
 
-class RayShadows : public ShadowSource {
+class RayShadows {
  public:
   RayShadows();
-  ~RayShadows() override;
+  ~RayShadows();
   RayShadows(const RayShadows&) = delete;
   RayShadows& operator=(const RayShadows&) = delete;
 
@@ -37,7 +36,7 @@ class RayShadows : public ShadowSource {
 
   // 1 when nothing lies between p (lifted off the surface along its normal n) and the light,
   // else 0. Thread-safe once update() returned.
-  float visibility(size_t light, glm::vec3 p, glm::vec3 n) const override;
+  float visibility(size_t light, glm::vec3 p, glm::vec3 n) const;
 
   // The distance the ray's origin is lifted along n: scaled to the scene (see ray_shadows.cpp).
   float origin_offset() const;

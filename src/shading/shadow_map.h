@@ -19,14 +19,6 @@
 
 namespace facet {
 
-// Where the visibility V_i of SPEC §5 comes from: shadow maps (below) or rays (ray_shadows.h).
-class ShadowSource {
- public:
-  virtual ~ShadowSource() = default;
-  // V ∈ [0, 1] of light `light` (index into SceneData::lights) at world point p with normal n.
-  virtual float visibility(size_t light, glm::vec3 p, glm::vec3 n) const = 0;
-};
-
 struct ShadowFace {
   glm::mat4 view_projection{1.0f};
   glm::vec3 forward{0.0f}, right{0.0f}, up{0.0f};  // cube faces: the face's axes, for taps
@@ -229,16 +221,12 @@ FACET_HD inline glm::vec3 shadow_lookup_point(const ShadowMapView& map, glm::vec
   return p + n * (kShadowNormalOffset * texel * sin_angle);
 }
 
-// One map per light of the scene, as a ShadowSource. `views` must be refreshed (refresh_views)
-// whenever the maps are redrawn.
-class ShadowMapSet : public ShadowSource {
- public:
+// One map per light of the scene. `views` must be refreshed (refresh_views) whenever the maps
+// are redrawn; ShadowSource::maps points at them.
+struct ShadowMapSet {
   std::vector<ShadowMap> maps;
   std::vector<ShadowMapView> views;
   void refresh_views();
-  float visibility(size_t light, glm::vec3 p, glm::vec3 n) const override {
-    return shadow_visibility(views[light], shadow_lookup_point(views[light], p, n));
-  }
 };
 
 }  // namespace facet

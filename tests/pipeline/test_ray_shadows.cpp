@@ -131,7 +131,7 @@ TEST(RayShadows, LitSphereDoesNotShadowItself) {
 }
 
 // The BVH is built once per scene and kept while the geometry stays the same; moving an object
-// rebuilds it. Queries straight from the ShadowSource interface.
+// rebuilds it. Queries RayShadows itself.
 TEST(RayShadows, BvhIsCachedUntilTheGeometryChanges) {
   FACET_REQUIRE_RAY_SHADOWS();
   SceneData scene;

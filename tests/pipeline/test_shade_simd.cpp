@@ -31,28 +31,23 @@ Comparison compare_paths(const SceneData& scene, RenderOptions options, int msaa
   const FrameView view = camera_view(scene.camera, options);
   ShadowWork work;
   ShadowMapSet maps;
-  const ShadowSource* shadows = nullptr;
+  ShadowSource shadows;
   if (options.shadows == ShadowMode::kMap && !scene.lights.empty()) {
     run_shadow_maps(scene, options, 1, work, maps);
-    shadows = &maps;
+    shadows.mode = ShadowMode::kMap;
+    shadows.maps = maps.views.data();
   }
-  VertexBuffer vertices;
-  std::vector<SourceTriangle> sources;
-  run_vertex(scene, view, 1, vertices, sources);
-  SetupChunks chunks;
-  std::vector<TriangleSetup> triangles;
-  std::vector<TriangleAttributes> attributes;
-  run_setup(vertices, sources, view, 1, chunks, triangles, attributes);
-  TileBins bins;
-  run_bin(triangles, view, 1, bins);
   std::vector<TextureView> views;
   make_texture_views(scene.textures, views);
-  const ShadingData shading = make_shading_data(scene, vertices, sources, attributes, views, view,
-                                                options.filter, options.anisotropy);
+  GeometryPass pass;
+  run_geometry_pass(scene, view, views, options.filter, options.anisotropy, 1, pass);
+  const std::vector<TriangleSetup>& triangles = pass.triangles;
+  const TileBins& bins = pass.bins;
+  const ShadingData& shading = pass.shading;
   const glm::vec3 background(0.1f, 0.2f, 0.3f);
   const ShadeInputs inputs{shading, &triangles, background, shadows};
-  auto visibility = [shadows](int light, glm::vec3 p, glm::vec3 n) {
-    return shadows ? shadows->visibility(size_t(light), p, n) : 1.0f;
+  auto visibility = [&shadows](int light, glm::vec3 p, glm::vec3 n) {
+    return cpu_shadow_visibility(shadows, light, p, n);
   };
   std::vector<uint32_t> ids(kTilePixels * msaa);
   std::vector<float> depth(kTilePixels * msaa);
@@ -74,7 +69,7 @@ Comparison compare_paths(const SceneData& scene, RenderOptions options, int msaa
           continue;
         }
         ++result.compared;
-        const Material& m = scene.materials[sources[attributes[seen].source].material];
+        const Material& m = scene.materials[pass.sources[pass.attributes[seen].source].material];
         result.simd += simd_shades(shading, m);
         double error = 0;
         for (int c = 0; c < 3; ++c)
