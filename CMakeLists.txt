@@ -108,17 +108,18 @@ if(FACET_CUDA)
   target_compile_options(facet_cuda PRIVATE --expt-relaxed-constexpr --extended-lambda --fmad=false
                                             -diag-suppress=20012 -Xcompiler=-Wall,-Wextra)
   target_link_libraries(facet_cuda PUBLIC facet_pipeline CUDA::cudart_static)
+else()
+  # The same entry points, saying that the backend is not compiled in.
+  add_library(facet_cuda STATIC src/cuda/cuda_absent.cpp)
+  target_include_directories(facet_cuda PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/include)
+  target_link_libraries(facet_cuda PUBLIC facet_pipeline)
 endif()
 
 # The public API (include/facet/) over the layers.
 file(GLOB api_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/api/*.cpp)
 add_library(facet STATIC ${api_sources})
 target_include_directories(facet PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(facet PRIVATE facet_pipeline Threads::Threads)
-if(FACET_CUDA)
-  target_link_libraries(facet PRIVATE facet_cuda)
-endif()
-target_compile_definitions(facet PRIVATE FACET_HAVE_CUDA=$<BOOL:${FACET_CUDA}>)
+target_link_libraries(facet PRIVATE facet_pipeline facet_cuda Threads::Threads)
 target_compile_definitions(facet PRIVATE FACET_VERSION="${PROJECT_VERSION}"
                                          FACET_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 

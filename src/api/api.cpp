@@ -1,13 +1,11 @@
 // The public API of include/facet/facet.h, over the scene and pipeline layers.
 #include <filesystem>
 
+#include "cuda/cuda_renderer.h"
 #include "facet/facet.h"
 #include "pipeline/depth_span.h"
 #include "pipeline/frame.h"
 #include "scene/scene_loader.h"
-#if FACET_HAVE_CUDA
-#include "cuda/cuda_renderer.h"
-#endif
 
 namespace facet {
 
@@ -57,37 +55,31 @@ SceneInfo Scene::info() const {
   return info;
 }
 
+// One backend of each kind, made on the first frame that asks for it and kept, with its
+// working memory and shadow maps, while frames go on asking for it.
 class RendererState {
  public:
-  FrameRenderer frame;
-#if FACET_HAVE_CUDA
-  std::unique_ptr<CudaRenderer> cuda;  // made on the first frame that asks for it
-#endif
+  FrameBackend& backend(Backend kind) {
+    std::unique_ptr<FrameBackend>& slot = kind == Backend::kCuda ? cuda_ : cpu_;
+    if (!slot)
+      slot = kind == Backend::kCuda ? make_cuda_backend() : std::make_unique<FrameRenderer>();
+    return *slot;
+  }
+
+ private:
+  std::unique_ptr<FrameBackend> cpu_, cuda_;
 };
 
 Renderer::Renderer() : state_(std::make_unique<RendererState>()) {}
 Renderer::~Renderer() = default;
 
 FrameStats Renderer::render(const Scene& scene, Framebuffer& out) {
-  if (scene.options().backend == Backend::kCuda) {
-#if FACET_HAVE_CUDA
-    if (!state_->cuda) state_->cuda = std::make_unique<CudaRenderer>();
-    return state_->cuda->render(scene.data(), scene.camera(), scene.options(), out);
-#else
-    throw InputError("--backend cuda: the CUDA backend is not compiled into this build");
-#endif
-  }
-  return state_->frame.render(scene.data(), scene.camera(), scene.options(), out);
+  return state_->backend(scene.options().backend)
+      .render(scene.data(), scene.camera(), scene.options(), out);
 }
 
 std::string cuda_status() {
-#if FACET_HAVE_CUDA
-  bool usable;
-  const std::string device = cuda_device_status(usable);
-  return usable ? "compiled in; GPU " + device : "compiled in; " + device;
-#else
-  return "not compiled in";
-#endif
+  return cuda_backend_status();
 }
 
 const char* version() {

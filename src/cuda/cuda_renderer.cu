@@ -382,8 +382,6 @@ struct CudaRenderer::Impl {
   std::vector<std::vector<DeviceShadowFace>> shadow_faces;  // per light, per face
   std::vector<ShadowMap> shadow_plans;
   DeviceArray<ShadowMapView> shadow_views;
-  ShadowMapKey shadow_key;
-  bool shadows_valid = false;
   Bvh bvh;
   DeviceArray<BvhNode> bvh_nodes;
   DeviceArray<BvhTriangle> bvh_triangles;
@@ -457,7 +455,7 @@ void CudaRenderer::Impl::upload_scene(const SceneData& s) {
   scene.textures.upload(views);
   scene.uploaded_from = &s;
   scene.geometry = std::move(geometry);
-  shadows_valid = bvh_valid = false;
+  bvh_valid = false;
 }
 
 // Materials, lights and model matrices may change between frames (the viewer moves lights);
@@ -689,36 +687,24 @@ CudaRenderer::CudaRenderer() {
 
 CudaRenderer::~CudaRenderer() = default;
 
-FrameStats CudaRenderer::render(const SceneData& s, const Camera& camera,
-                                const RenderOptions& options, Framebuffer& out) {
+FrameStats CudaRenderer::draw(const SceneData& s, const FramePlan& plan, Framebuffer& out) {
   using Clock = std::chrono::steady_clock;
-  validate_options(options, s.limits, &s);
-  validate_camera(camera);
+  const RenderOptions& options = plan.options;
   if (options.seed_method) throw InputError("the seed method is a CPU benchmark only");
   Impl& d = *impl_;
-  FrameStats stats;
-  stats.threads = 1;
+  FrameStats stats = plan.stats;
   const Clock::time_point frame_start = Clock::now();
   d.upload_scene(s);
   d.upload_frame_constants(s);
-  stats.triangles_in = s.triangle_count();
 
   Clock::time_point t = Clock::now();
-  const bool shadows = options.shadows != ShadowMode::kOff && !s.lights.empty();
-  if (shadows && options.shadows == ShadowMode::kMap) {
-    ShadowMapKey key;
-    shadow_map_key(s, options, key);
-    if (!options.cache_shadows || !d.shadows_valid || !(key == d.shadow_key)) {
-      d.draw_shadow_maps(s, options, stats);
-      d.shadow_key = std::move(key);
-      d.shadows_valid = true;
-    }
-  } else if (shadows) {
+  if (plan.draw_shadow_maps)
+    d.draw_shadow_maps(s, options, stats);
+  else if (plan.shadows == ShadowMode::kRay)
     d.update_bvh(s, options);
-  }
   stats.shadow_ms = elapsed_ms(t);
 
-  const FrameView view = camera_view(camera, options);
+  const FrameView& view = plan.view;
   PassBuffers& pass = d.image_pass;
   d.run_pass(view, pass, &stats);
   const ShadingData data = d.shading_data(pass, view, options, s);
@@ -744,9 +730,9 @@ FrameStats CudaRenderer::render(const SceneData& s, const Camera& camera,
   t = Clock::now();
   const size_t grid_pixels = size_t(view.width) * view.height;
   d.linear.resize(grid_pixels);
-  const glm::vec3 background(options.background[0], options.background[1], options.background[2]);
+  const glm::vec3 background = plan.background;
   ShadowSource shadow_source;
-  shadow_source.mode = shadows ? options.shadows : ShadowMode::kOff;
+  shadow_source.mode = plan.shadows;
   shadow_source.maps = d.shadow_views.data();
   if (d.bvh_valid)
     shadow_source.bvh.bvh = {d.bvh_nodes.data(), d.bvh_triangles.data(), d.bvh_ids.data(),
@@ -793,6 +779,16 @@ FrameStats CudaRenderer::render(const SceneData& s, const Camera& camera,
   stats.resolve_ms = elapsed_ms(t);
   stats.total_ms = elapsed_ms(frame_start);
   return stats;
+}
+
+std::unique_ptr<FrameBackend> make_cuda_backend() {
+  return std::make_unique<CudaRenderer>();
+}
+
+std::string cuda_backend_status() {
+  bool usable;
+  const std::string device = cuda_device_status(usable);
+  return usable ? "compiled in; GPU " + device : "compiled in; " + device;
 }
 
 std::string cuda_device_status(bool& usable) {

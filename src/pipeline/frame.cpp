@@ -18,10 +18,6 @@
 namespace facet {
 namespace {
 
-glm::vec3 to_vec3(const Vec3& v) {
-  return {v[0], v[1], v[2]};
-}
-
 // Tiles in the order the workers take them: the drawn tiles fullest bin first, so that no long
 // tile is left to start last while the other workers idle (ties in tile order), and the empty
 // ones spread evenly between them. An empty tile is a background fill, bound by memory writes:
@@ -64,11 +60,6 @@ void copy_tile_to_grid(const TileSamples& tile, const glm::vec3* linear, Visibil
     std::copy_n(tile.depth + from * tile.samples, row_pixels * tile.samples,
                 &grid.depth[to * tile.samples]);
   }
-}
-
-int worker_count(int requested) {
-  if (requested > 0) return requested;
-  return std::max(1, int(std::thread::hardware_concurrency()));
 }
 
 // The frame's working memory, estimated before any of it is allocated: per output pixel the
@@ -138,37 +129,45 @@ void validate_camera(const Camera& c) {
     throw InputError("the camera needs 0 < near < far, both finite");
 }
 
-FrameView camera_view(const Camera& camera, const RenderOptions& options) {
-  FrameView view;
-  view.width = options.width * options.ssaa;
-  view.height = options.height * options.ssaa;
-  view.samples = options.msaa;
-  view.cull = options.cull;
-  view.eye = to_vec3(camera.position);
-  glm::mat4 view_matrix = glm::lookAt(view.eye, to_vec3(camera.look_at), to_vec3(camera.up));
-  glm::mat4 projection = glm::perspective(glm::radians(camera.fov_y_degrees),
-                                          float(options.width) / float(options.height),
-                                          camera.near_plane, camera.far_plane);
-  view.view_projection = projection * view_matrix;
-  return view;
+FrameStats FrameRenderer::draw(const SceneData& scene, const FramePlan& plan, Framebuffer& out) {
+  const DenormalsAreZero denormals_are_zero;  // for this thread; the pool's are set for good
+  const Clock::time_point frame_start = Clock::now();
+  FrameStats stats = plan.stats;
+  make_texture_views(scene.textures, texture_views_);
+  const ShadowSource shadows = draw_shadows_and_geometry(scene, plan, stats);
+  prepare_framebuffer(plan.options.width, plan.options.height, plan.options.keep_linear, out);
+  // Where ssaa does not divide the tile, output pixels straddle tiles: the tile pass then fills
+  // whole-grid buffers, resolved afterwards by rows.
+  const RenderOptions& o = plan.options;
+  const bool resolve_by_rows = kTileSize % o.ssaa != 0;
+  if (resolve_by_rows) {
+    grid_.width = plan.view.width;
+    grid_.height = plan.view.height;
+    grid_.samples = plan.view.samples;
+    grid_.depth.resize(size_t(plan.view.width) * plan.view.height * plan.view.samples);
+    grid_linear_.resize(size_t(plan.view.width) * plan.view.height);
+  }
+  draw_tiles(plan, shadows, stats, out);
+  if (resolve_by_rows) {
+    const Clock::time_point t = Clock::now();
+    parallel_for((o.height + kTileSize - 1) / kTileSize, plan.threads, [&](int band) {
+      const PixelRect rows{0, band * kTileSize, o.width,
+                           std::min(o.height, (band + 1) * kTileSize)};
+      run_resolve(grid_linear_, grid_, o.ssaa, o.exposure, rows, out);
+    });
+    stats.resolve_ms += elapsed_ms(t);
+  }
+  stats.total_ms = elapsed_ms(frame_start);
+  return stats;
 }
 
-FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
-                                 const RenderOptions& options, Framebuffer& out) {
-  const DenormalsAreZero denormals_are_zero;  // for this thread; the pool's are set for good
-  validate_options(options, scene.limits, &scene);
-  validate_camera(camera);
-  FrameStats stats;
-  stats.threads = worker_count(options.threads);
-  const Clock::time_point frame_start = Clock::now();
-
-  const FrameView view = camera_view(camera, options);
-
+ShadowSource FrameRenderer::draw_shadows_and_geometry(const SceneData& scene, const FramePlan& plan,
+                                                      FrameStats& stats) {
   // The image's vertex, setup and bin stages, on `threads` workers.
-  make_texture_views(scene.textures, texture_views_);
   auto run_geometry = [&](int threads) {
-    const GeometryTimes times = run_geometry_pass(scene, view, texture_views_, options.filter,
-                                                  options.anisotropy, threads, image_);
+    const GeometryTimes times =
+        run_geometry_pass(scene, plan.view, texture_views_, plan.options.filter,
+                          plan.options.anisotropy, threads, image_);
     stats.vertex_ms = times.vertex_ms;
     stats.setup_ms = times.setup_ms;
     stats.bin_ms = times.bin_ms;
@@ -176,61 +175,51 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
     stats.triangles_after_clip = times.counts.after_clip;
   };
   bool geometry_done = false;
-
-  Clock::time_point t = Clock::now();
-  const bool shadows = options.shadows != ShadowMode::kOff && !scene.lights.empty();
-  ShadowSource shadow_source;
-  if (shadows && options.shadows == ShadowMode::kMap) {
-    shadow_map_key(scene, options, next_shadow_key_);
-    if (!options.cache_shadows || !(next_shadow_key_ == shadow_key_)) {
+  const Clock::time_point t = Clock::now();
+  ShadowSource source;
+  source.mode = plan.shadows;
+  if (plan.shadows == ShadowMode::kMap) {
+    if (plan.draw_shadow_maps) {
       // The image's geometry needs no shadow map: a small scene's runs on one worker beside the
       // faces' (run_shadow_maps).
       const AlongsideTask geometry{
           [](void* run) { (*static_cast<decltype(run_geometry)*>(run))(1); }, &run_geometry};
       geometry_done =
-          run_shadow_maps(scene, options, stats.threads, shadow_work_, shadow_maps_, geometry);
-      std::swap(shadow_key_, next_shadow_key_);
+          run_shadow_maps(scene, plan.options, plan.threads, shadow_work_, shadow_maps_, geometry);
       for (const ShadowMap& map : shadow_maps_.maps)
         stats.shadow_faces_drawn += int(map.faces.size());
     }
-    shadow_source.mode = ShadowMode::kMap;
-    shadow_source.maps = shadow_maps_.views.data();
-  } else if (shadows) {
+    source.maps = shadow_maps_.views.data();
+  } else if (plan.shadows == ShadowMode::kRay) {
     // The BVH is kept while the scene's geometry stays the same (RayShadows::update).
-    ray_shadows_.update(scene, stats.threads);
-    shadow_source.mode = ShadowMode::kRay;
-    shadow_source.embree = &ray_shadows_;
+    ray_shadows_.update(scene, plan.threads);
+    source.embree = &ray_shadows_;
   }
   stats.shadow_ms = elapsed_ms(t);
   // Run beside the shadow maps, the geometry's stages keep their own times, and the shadow stage
-  // the rest of the phase's, so that the stages still add up to the frame.
+  // the rest of the phase's, so that the stages still add up to the frame (SPEC §9).
   if (geometry_done)
     stats.shadow_ms =
         std::max(0.0, stats.shadow_ms - (stats.vertex_ms + stats.setup_ms + stats.bin_ms));
   else
-    run_geometry(stats.threads);
-  stats.triangles_in = scene.triangle_count();
+    run_geometry(plan.threads);
+  return source;
+}
 
+// A tile is rasterized, shaded and resolved by one worker, in that worker's own tile of samples
+// and colours, which stays in its core's cache from tile to tile; where ssaa does not divide the
+// tile, it is copied into the whole grid's buffers instead of resolved.
+void FrameRenderer::draw_tiles(const FramePlan& plan, const ShadowSource& shadows,
+                               FrameStats& stats, Framebuffer& out) {
+  const FrameView& view = plan.view;
+  const RenderOptions& options = plan.options;
   const TileBins& bins = image_.bins;
   const std::vector<TriangleSetup>& triangles = image_.triangles;
-  const int tiles = bins.tiles_x * bins.tiles_y;
-  const ShadeInputs inputs{image_.shading, &triangles, to_vec3(options.background), shadow_source};
-  prepare_framebuffer(options.width, options.height, options.keep_linear, out);
+  const ShadeInputs inputs{image_.shading, &triangles, plan.background, shadows};
   const int ssaa = options.ssaa;
-  // A tile is rasterized, shaded and resolved by one worker, in that worker's own tile of
-  // samples and colours, which stays in its core's cache from tile to tile. When ssaa does not
-  // divide the tile, output pixels straddle tiles: the tiles are then copied into whole-grid
-  // buffers and resolved afterwards, by rows.
   const bool resolve_in_tile = kTileSize % ssaa == 0;
-  if (!resolve_in_tile) {
-    grid_.width = view.width;
-    grid_.height = view.height;
-    grid_.samples = view.samples;
-    grid_.depth.resize(size_t(view.width) * view.height * view.samples);
-    grid_linear_.resize(size_t(view.width) * view.height);
-  }
-  tile_scratch_.resize(std::max<size_t>(tile_scratch_.size(), size_t(stats.threads)));
-  for (int w = 0; w < stats.threads; ++w) {
+  tile_scratch_.resize(std::max<size_t>(tile_scratch_.size(), size_t(plan.threads)));
+  for (int w = 0; w < plan.threads; ++w) {
     TileScratch& scratch = tile_scratch_[w];
     scratch.ids.resize(kTilePixels * view.samples);
     scratch.depth.resize(kTilePixels * view.samples);
@@ -247,8 +236,8 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
     total += std::chrono::duration_cast<std::chrono::nanoseconds>(now - since).count();
     since = now;
   };
-  t = Clock::now();
-  parallel_for(tiles, stats.threads, [&](int index, int worker) {
+  const Clock::time_point t = Clock::now();
+  parallel_for(bins.tiles_x * bins.tiles_y, plan.threads, [&](int index, int worker) {
     const int tile = tile_order_[index];
     TileScratch& scratch = tile_scratch_[worker];
     const TileSamples samples =
@@ -291,19 +280,6 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
   stats.raster_ms = pass_ms * double(raster_ns) / worker_ns;
   stats.shade_ms = pass_ms * double(shade_ns) / worker_ns;
   stats.resolve_ms = pass_ms * double(resolve_ns) / worker_ns;
-
-  if (!resolve_in_tile) {
-    t = Clock::now();
-    const int bands = (options.height + kTileSize - 1) / kTileSize;
-    parallel_for(bands, stats.threads, [&](int band) {
-      const PixelRect rows{0, band * kTileSize, options.width,
-                           std::min(options.height, (band + 1) * kTileSize)};
-      run_resolve(grid_linear_, grid_, ssaa, options.exposure, rows, out);
-    });
-    stats.resolve_ms += elapsed_ms(t);
-  }
-  stats.total_ms = elapsed_ms(frame_start);
-  return stats;
 }
 
 }  // namespace facet

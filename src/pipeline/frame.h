@@ -1,18 +1,24 @@
 // Runs the stages of one frame in order and keeps their working memory between frames.
 #pragma once
 
-#include "pipeline/shadow.h"
+#include "pipeline/frame_plan.h"
 #include "shading/ray_shadows.h"
 
 namespace facet {
 
-class FrameRenderer {
- public:
-  // Throws InputError for options out of range or not available in this build.
-  FrameStats render(const SceneData& scene, const Camera& camera, const RenderOptions& options,
-                    Framebuffer& out);
+// The CPU backend.
+class FrameRenderer : public FrameBackend {
+ protected:
+  FrameStats draw(const SceneData& scene, const FramePlan& plan, Framebuffer& out) override;
 
  private:
+  // The shadow stage (maps or the ray BVH) and the image's geometry, beside it where it can be.
+  ShadowSource draw_shadows_and_geometry(const SceneData& scene, const FramePlan& plan,
+                                         FrameStats& stats);
+  // Raster, shade and resolve, tile by tile.
+  void draw_tiles(const FramePlan& plan, const ShadowSource& shadows, FrameStats& stats,
+                  Framebuffer& out);
+
   GeometryPass image_;
   // Per worker, the tile it is drawing: samples and shaded colours (kTilePixels each), and its
   // time in each stage of the tile pass. A cache line of its own: written only by its worker.
@@ -31,13 +37,8 @@ class FrameRenderer {
   std::vector<TextureView> texture_views_;
   ShadowWork shadow_work_;
   ShadowMapSet shadow_maps_;
-  ShadowMapKey shadow_key_;       // what shadow_maps_ were drawn for
-  ShadowMapKey next_shadow_key_;  // this frame's, compared with it
   RayShadows ray_shadows_;
 };
-
-// The view of the image pass: the sample grid (image × ssaa), msaa, cull mode and matrices.
-FrameView camera_view(const Camera& camera, const RenderOptions& options);
 
 // Checks the options against SPEC's ranges and this build's abilities (throws InputError), and
 // the frame's estimated memory against limits.max_frame_bytes (LimitError), shadow maps
