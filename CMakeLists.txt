@@ -133,7 +133,7 @@ else()
 endif()
 if(SDL2_FOUND OR WIN32)
   set(present_sources src/present/camera_controller.cpp src/present/text_overlay.cpp
-                      src/present/wireframe.cpp src/present/viewer.cpp)
+                      src/present/viewer.cpp)
   if(SDL2_FOUND)
     list(APPEND present_sources src/present/sdl_presenter.cpp)
   endif()

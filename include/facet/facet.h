@@ -132,10 +132,13 @@ class Scene {
   RenderOptions& options();
   const RenderOptions& options() const;
   SceneInfo info() const;
-
-  const SceneData& data() const { return *data_; }  // for facet's own stages
+  // Throws what Renderer::render would for the camera and options as they stand: InputError
+  // for a value out of range or a feature not in this build, LimitError for a frame over the
+  // memory limit.
+  void check() const;
 
  private:
+  friend class SceneAccess;  // facet's own stages (src/api/scene_access.h)
   explicit Scene(std::unique_ptr<SceneData> data);
   std::unique_ptr<SceneData> data_;
 };
@@ -179,6 +182,11 @@ class Renderer {
  private:
   std::unique_ptr<RendererState> state_;
 };
+
+// The viewer's wireframe overlay: every triangle edge of `scene`, projected as its camera and
+// options project the frame, drawn over `frame` (rendered from them, depth included) where the
+// frame's depth shows nothing nearer.
+void draw_wireframe(const Scene& scene, Framebuffer& frame);
 
 // "0.1.0", and the build type ("Release", "Debug").
 const char* version();

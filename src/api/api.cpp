@@ -1,6 +1,7 @@
 // The public API of include/facet/facet.h, over the scene and pipeline layers.
 #include <filesystem>
 
+#include "api/scene_access.h"
 #include "cuda/cuda_renderer.h"
 #include "facet/facet.h"
 #include "pipeline/depth_span.h"
@@ -39,6 +40,11 @@ const RenderOptions& Scene::options() const {
   return data_->options;
 }
 
+void Scene::check() const {
+  validate_options(data_->options, data_->limits, data_.get());
+  validate_camera(data_->camera);
+}
+
 SceneInfo Scene::info() const {
   SceneInfo info;
   info.triangles = data_->triangle_count();
@@ -75,7 +81,7 @@ Renderer::~Renderer() = default;
 
 FrameStats Renderer::render(const Scene& scene, Framebuffer& out) {
   return state_->backend(scene.options().backend)
-      .render(scene.data(), scene.camera(), scene.options(), out);
+      .render(SceneAccess::data(scene), scene.camera(), scene.options(), out);
 }
 
 std::string cuda_status() {

@@ -483,7 +483,7 @@ size_t CudaRenderer::Impl::scan(PassBuffers& pass, const uint32_t* counts, uint3
 
 ShadingData CudaRenderer::Impl::shading_data(PassBuffers& pass, const FrameView& view,
                                              const RenderOptions& o, const SceneData& s) {
-  ShadingData d;
+  ShadingData d = frame_shading_data(s, view, o.filter, o.anisotropy);
   d.world = pass.world.data();
   d.normal = pass.normal.data();
   d.tangent = pass.tangent.data();
@@ -493,11 +493,6 @@ ShadingData CudaRenderer::Impl::shading_data(PassBuffers& pass, const FrameView&
   d.materials = scene.materials.data();
   d.textures = scene.textures.data();
   d.lights = scene.lights.data();
-  d.light_count = int(s.lights.size());
-  d.ambient = s.ambient;
-  d.eye = view.eye;
-  d.filter = o.filter;
-  d.anisotropy = o.anisotropy;
   return d;
 }
 

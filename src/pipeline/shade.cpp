@@ -12,12 +12,23 @@
 
 namespace facet {
 
+ShadingData frame_shading_data(const SceneData& scene, const FrameView& view, TextureFilter filter,
+                               int anisotropy) {
+  ShadingData d;
+  d.light_count = int(scene.lights.size());
+  d.ambient = scene.ambient;
+  d.eye = view.eye;
+  d.filter = filter;
+  d.anisotropy = anisotropy;
+  return d;
+}
+
 ShadingData make_shading_data(const SceneData& scene, const VertexBuffer& vertices,
                               const std::vector<SourceTriangle>& sources,
                               const std::vector<TriangleAttributes>& attributes,
                               const std::vector<TextureView>& views, const FrameView& view,
                               TextureFilter filter, int anisotropy) {
-  ShadingData d;
+  ShadingData d = frame_shading_data(scene, view, filter, anisotropy);
   d.world = vertices.world.data();
   d.normal = vertices.normal.data();
   d.tangent = vertices.tangent.data();
@@ -28,11 +39,6 @@ ShadingData make_shading_data(const SceneData& scene, const VertexBuffer& vertic
   d.materials = scene.materials.data();
   d.textures = views.data();
   d.lights = scene.lights.data();
-  d.light_count = int(scene.lights.size());
-  d.ambient = scene.ambient;
-  d.eye = view.eye;
-  d.filter = filter;
-  d.anisotropy = anisotropy;
   return d;
 }
 

@@ -106,8 +106,11 @@ GeometryTimes run_geometry_pass(const SceneData& scene, const FrameView& view,
                                 const std::vector<TextureView>& textures, TextureFilter filter,
                                 int anisotropy, int threads, GeometryPass& pass);
 
-// shade.cpp: the ShadingData of a frame or shadow pass, over the views of the scene's textures
-// (make_texture_views).
+// shade.cpp: what a pass's ShadingData holds besides its arrays (lights, ambient, eye and
+// sampling), the same on both backends, whose arrays are their own; and the CPU's, over the
+// pass's vertex and setup outputs and the views of the scene's textures (make_texture_views).
+ShadingData frame_shading_data(const SceneData& scene, const FrameView& view, TextureFilter filter,
+                               int anisotropy);
 ShadingData make_shading_data(const SceneData& scene, const VertexBuffer& vertices,
                               const std::vector<SourceTriangle>& sources,
                               const std::vector<TriangleAttributes>& attributes,

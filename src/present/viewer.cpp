@@ -21,11 +21,9 @@
 #include <vector>
 
 #include "facet/image_file.h"
-#include "pipeline/frame.h"
 #include "present/camera_controller.h"
 #include "present/presenter.h"
 #include "present/text_overlay.h"
-#include "present/wireframe.h"
 
 namespace facet {
 namespace {
@@ -148,7 +146,6 @@ class Viewer {
   // Render thread only.
   Framebuffer work_;
   Renderer renderer_;
-  WireframeOverlay wireframe_;
   TextOverlay text_;
 };
 
@@ -209,7 +206,7 @@ void Viewer::render_loop() {
       fps = fps == 0 ? instant : fps + kFpsSmoothing * (instant - fps);
     }
     last_done = done;
-    if (request.wireframe) wireframe_.draw(scene_.data(), request.camera, request.options, work_);
+    if (request.wireframe) draw_wireframe(scene_, work_);
     decorate(work_, request, stats, fps);
 
     {
@@ -469,8 +466,8 @@ int run_viewer(Scene& scene, const ViewerOptions& options) {
   check_viewer_options(options);
   const std::string backend = options.window.empty() ? default_window_backend() : options.window;
   // Refuse bad options before a window opens; frame-time errors still come from the thread.
+  scene.check();
   const RenderOptions& o = scene.options();
-  validate_options(o, scene.data().limits);
 
   std::unique_ptr<Presenter> presenter;
 #if FACET_HAVE_SDL2

@@ -11,7 +11,6 @@
 #include "facet/facet.h"
 #include "present/camera_controller.h"
 #include "present/text_overlay.h"
-#include "present/wireframe.h"
 
 namespace facet {
 namespace {
@@ -107,8 +106,7 @@ TEST(WireframeOverlay, DrawsVisibleEdgesOnly) {
   Framebuffer frame;
   renderer.render(scene, frame);
   const std::vector<uint8_t> shaded = frame.rgba8;
-  WireframeOverlay overlay;
-  overlay.draw(scene.data(), scene.camera(), scene.options(), frame);
+  draw_wireframe(scene, frame);
   int changed = 0;
   for (size_t i = 0; i < shaded.size(); i += 4) changed += shaded[i + 1] != frame.rgba8[i + 1];
   EXPECT_GT(changed, 2000);  // the floor grid and the objects' tessellation
@@ -122,7 +120,7 @@ TEST(WireframeOverlay, DrawsVisibleEdgesOnly) {
   Framebuffer near_only = frame;
   std::fill(near_only.depth.begin(), near_only.depth.end(), 0.0f);  // everything "in front"
   near_only.rgba8 = shaded;
-  overlay.draw(scene.data(), scene.camera(), scene.options(), near_only);
+  draw_wireframe(scene, near_only);
   EXPECT_EQ(near_only.rgba8, shaded);  // a surface at depth 0 hides every edge
 }
 

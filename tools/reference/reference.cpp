@@ -38,6 +38,7 @@
 
 #include "facet/facet.h"
 #include "facet/image_file.h"
+#include "api/scene_access.h"
 #include "reference_shaders.h"
 #include "scene/scene.h"
 #include "shading/shadow_map.h"
@@ -869,7 +870,7 @@ int run_render(const Flags& f, const std::string& output, const std::string& lin
   bool anisotropic = anisotropy_supported();
   if (o.filter == TextureFilter::kAnisotropic && !anisotropic)
     fmt::print(stderr, "note: this GL has no anisotropic filtering; using trilinear\n");
-  GlScene gl(scene.data(), o, anisotropic, clamp_to_triangle(f, true));
+  GlScene gl(SceneAccess::data(scene), o, anisotropic, clamp_to_triangle(f, true));
   gl.draw();
   std::vector<float> rgba = gl.read_linear();
 
@@ -921,7 +922,7 @@ int run_bench(const Flags& f, int frames, int warmup, bool cache_shadows) {
   Scene scene = load_scene(f);
   const RenderOptions& o = scene.options();
   EglContext context;
-  GlScene gl(scene.data(), o, anisotropy_supported(), clamp_to_triangle(f, false));
+  GlScene gl(SceneAccess::data(scene), o, anisotropy_supported(), clamp_to_triangle(f, false));
   if (cache_shadows) gl.cache_shadows();
   using Clock = std::chrono::steady_clock;
   std::vector<double> times;

@@ -2,20 +2,18 @@
 // homogeneous coordinates, so nothing behind the eye is ever divided by w), mapped to pixels as
 // setup.cpp does, and stepped with Bresenham. Window depth is affine in screen space, so it is
 // interpolated linearly along each line and compared with the frame's depth.
-#include "present/wireframe.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <glm/gtc/matrix_transform.hpp>
 #include <glm/mat4x4.hpp>
+#include <vector>
+
+#include "api/scene_access.h"
+#include "facet/facet.h"
+#include "pipeline/frame_plan.h"
 
 namespace facet {
 namespace {
-
-glm::vec3 to_glm(const Vec3& v) {
-  return {v[0], v[1], v[2]};
-}
 
 // An edge pixel is drawn where its depth is at most the surface's plus this: edges lie on the
 // surfaces they bound, and window depth crowds towards 1 with distance, so a fixed slack that
@@ -79,16 +77,10 @@ void draw_line(Framebuffer& frame, glm::vec3 p, glm::vec3 q) {
 
 }  // namespace
 
-void WireframeOverlay::draw(const SceneData& scene, const Camera& camera,
-                            const RenderOptions& options, Framebuffer& frame) {
-  // The same matrices as FrameRenderer::render; the frame is options.width × options.height
-  // (after the SSAA resolve), so pixels map from NDC to that size.
-  const glm::mat4 view =
-      glm::lookAt(to_glm(camera.position), to_glm(camera.look_at), to_glm(camera.up));
-  const glm::mat4 projection = glm::perspective(glm::radians(camera.fov_y_degrees),
-                                                float(options.width) / float(options.height),
-                                                camera.near_plane, camera.far_plane);
-  const glm::mat4 view_projection = projection * view;
+void draw_wireframe(const Scene& scene, Framebuffer& frame) {
+  // The image pass's own matrices; the frame is options.width × options.height (after the SSAA
+  // resolve), so pixels map from NDC to that size.
+  const glm::mat4 view_projection = camera_view(scene.camera(), scene.options()).view_projection;
   const float width = float(frame.width), height = float(frame.height);
   auto to_window = [&](const glm::vec4& c) {
     const float inv_w = 1.0f / c.w;
@@ -96,15 +88,16 @@ void WireframeOverlay::draw(const SceneData& scene, const Camera& camera,
                      c.z * inv_w * 0.5f + 0.5f);
   };
 
-  for (const Object& object : scene.objects) {
+  std::vector<glm::vec4> clip;  // one object's vertices in clip space
+  for (const Object& object : SceneAccess::data(scene).objects) {
     const MeshGeometry& mesh = *object.geometry;
     const glm::mat4 mvp = view_projection * object.model;
-    clip_.resize(mesh.positions.size());
+    clip.resize(mesh.positions.size());
     for (size_t i = 0; i < mesh.positions.size(); ++i)
-      clip_[i] = mvp * glm::vec4(mesh.positions[i], 1);
+      clip[i] = mvp * glm::vec4(mesh.positions[i], 1);
     for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
       for (int e = 0; e < 3; ++e) {
-        glm::vec4 a = clip_[mesh.indices[t + e]], b = clip_[mesh.indices[t + (e + 1) % 3]];
+        glm::vec4 a = clip[mesh.indices[t + e]], b = clip[mesh.indices[t + (e + 1) % 3]];
         if (clip_segment(a, b)) draw_line(frame, to_window(a), to_window(b));
       }
     }
