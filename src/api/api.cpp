@@ -4,7 +4,7 @@
 #include "api/scene_access.h"
 #include "cuda/cuda_renderer.h"
 #include "facet/facet.h"
-#include "pipeline/depth_span.h"
+#include "pipeline/simd_targets.h"
 #include "pipeline/frame.h"
 #include "scene/scene_loader.h"
 

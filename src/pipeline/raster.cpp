@@ -6,14 +6,14 @@
 
 #include <cstdlib>
 
-#include "pipeline/depth_span.h"
+#include "pipeline/raster_simd.h"
 #include "pipeline/stages.h"
 
 namespace facet {
 namespace {
 
 // The part of one-sample triangle t in the tile's [x0, x1] × [y0, y1] as a DepthRows from column
-// first_x, when its edges step little enough for 32-bit lanes (depth_span.h): a narrow span
+// first_x, when its edges step little enough for 32-bit lanes (raster_simd.h): a narrow span
 // where t is at most kNarrowColumns wide there, else whole rows of the tile. rows.rows = 0:
 // nothing of t in the rectangle.
 static_assert(kRowSpanColumns == kTileSize, "a row span is a row of the tile");

@@ -7,7 +7,7 @@
 #include <type_traits>
 
 #include "core/hd.h"
-#include "pipeline/depth_span.h"
+#include "pipeline/raster_simd.h"
 #include "pipeline/frame_data.h"
 
 namespace facet {
@@ -22,7 +22,7 @@ constexpr int kRasterBlock = 8;
 //
 // With one sample per pixel, each block may instead go whole to span(x_block, y, block): the
 // block's edge values and depths from its first row y and 8-aligned column x_block, whose
-// coverage and depths are exactly what visit() would have been given (depth_span.h), so that
+// coverage and depths are exactly what visit() would have been given (raster_simd.h), so that
 // they can be tested with SIMD. NoSpan: never.
 struct NoSpan {};
 

@@ -1,7 +1,7 @@
 // The shade stage's SIMD path: fragments of one tile — a pixel centre and the triangle it is shaded
 // for, once per distinct triangle of the pixel's samples — shaded a vector of lanes at a time (16
 // on AVX-512) with Google Highway, compiled for every x86 target it has and chosen at run time like
-// the raster's blocks (depth_span.h).
+// the raster's blocks (raster_simd.h).
 //
 // It evaluates SPEC §4–5 as shade_triangle_at (shade_pixel.h) does — perspective-correct
 // barycentrics (and their derivatives, for the LOD), interpolated position, normal and uv, the

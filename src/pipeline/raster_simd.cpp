@@ -1,7 +1,7 @@
 // Highway's foreach_target re-includes this file once per SIMD target (HWY_TARGET_INCLUDE).
 #undef HWY_TARGET_INCLUDE
-#define HWY_TARGET_INCLUDE "pipeline/depth_span.cpp"
-#include "pipeline/depth_span.h"
+#define HWY_TARGET_INCLUDE "pipeline/raster_simd.cpp"
+#include "pipeline/raster_simd.h"
 
 #include <hwy/foreach_target.h>  // must come before highway.h
 #include <hwy/highway.h>
@@ -189,24 +189,17 @@ void DepthMinRows(const DepthRows& b, float* HWY_RESTRICT depths, size_t stride)
     depth_rows<false, kRowSpanColumns>(b, depths, nullptr, stride, 0);
 }
 
-const char* TargetName() {
-  return hwy::TargetName(HWY_TARGET);
-}
-
 }  // namespace HWY_NAMESPACE
 }  // namespace facet
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
-#include <string>
-
 namespace facet {
 
 HWY_EXPORT(DepthTestBlock);
 HWY_EXPORT(DepthMinBlock);
 HWY_EXPORT(DepthTestRows);
 HWY_EXPORT(DepthMinRows);
-HWY_EXPORT(TargetName);
 
 void depth_test_block(const DepthBlock& block, float* depths, uint32_t* ids, size_t stride,
                       uint32_t id) {
@@ -224,20 +217,6 @@ void depth_test_rows(const DepthRows& rows, float* depths, uint32_t* ids, size_t
 
 void depth_min_rows(const DepthRows& rows, float* depths, size_t stride) {
   HWY_DYNAMIC_DISPATCH(DepthMinRows)(rows, depths, stride);
-}
-
-const char* simd_target_name() {
-  return HWY_DYNAMIC_DISPATCH(TargetName)();
-}
-
-const char* simd_compiled_targets() {
-  static const std::string names = [] {
-    std::string list;
-    for (int64_t target : hwy::SupportedAndGeneratedTargets())
-      list += std::string(list.empty() ? "" : " ") + hwy::TargetName(target);
-    return list;
-  }();
-  return names.c_str();
 }
 
 }  // namespace facet

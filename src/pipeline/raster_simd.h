@@ -62,8 +62,4 @@ void depth_test_rows(const DepthRows& rows, float* depths, uint32_t* ids, size_t
                      uint32_t id);
 void depth_min_rows(const DepthRows& rows, float* depths, size_t stride);
 
-// The SIMD target the dispatch picked, and the ones compiled in ("AVX3 AVX2 SSE4 ...").
-const char* simd_target_name();
-const char* simd_compiled_targets();
-
 }  // namespace facet

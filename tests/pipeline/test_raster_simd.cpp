@@ -1,11 +1,11 @@
 // The SIMD block kernels against the scalar coverage and depth expressions they must reproduce
-// bit for bit (depth_span.h), on every SIMD target compiled in and usable on this machine.
+// bit for bit (raster_simd.h), on every SIMD target compiled in and usable on this machine.
 #include <gtest/gtest.h>
 #include <hwy/targets.h>
 
 #include <random>
 
-#include "pipeline/depth_span.h"
+#include "pipeline/raster_simd.h"
 
 namespace facet {
 namespace {
