@@ -18,6 +18,7 @@ endfunction()
 
 facet_tests(test_io io facet_io)
 facet_tests(test_scene scene facet_scene)
+facet_tests(test_shading shading facet_shading hwy::hwy)
 facet_tests(test_pipeline pipeline facet_pipeline facet)
 # The binaries whose tests bound work by the memory it allocates (support/allocation_counter.h).
 foreach(counted test_io test_pipeline)

@@ -81,8 +81,8 @@ HWY_INLINE void prefetch_taps(DF df, const TextureLevelView& level, TextureFilte
                               const TexelTaps& taps) {
   alignas(64) int32_t rows[2][kMaxLanes];
   hn::Store(texel_index(level, taps.i0, taps.j0, 0), DI(), rows[0]);
+  hn::Store(texel_index(level, taps.i0, taps.j1, 0), DI(), rows[1]);
   const int row_count = filter == TextureFilter::kBilinear ? 2 : 1;
-  if (row_count == 2) hn::Store(texel_index(level, taps.i0, taps.j1, 0), DI(), rows[1]);
   const float* texels = &level.texels[0].x;
   for (int r = 0; r < row_count; ++r)
     for (size_t lane = 0; lane < hn::Lanes(df); ++lane) hwy::Prefetch(texels + rows[r][lane]);
