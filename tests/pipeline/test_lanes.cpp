@@ -12,6 +12,7 @@
 
 #include "pipeline/frame_plan.h"
 #include "scene/scene_loader.h"
+#include "support/lane_tolerance.h"
 
 // Highway's foreach_target re-includes this file once per SIMD target (HWY_TARGET_INCLUDE).
 #undef HWY_TARGET_INCLUDE
@@ -26,11 +27,8 @@
 #define FACET_TEST_PIPELINE_LANES_ONCE
 namespace facet::lanes_test {
 
-constexpr double kTolerance = 1e-4;
-
-inline double error(double a, double b) {
-  return std::abs(a - b) / std::max(1.0, std::abs(b));
-}
+using test::kLaneTolerance;
+using test::lane_error;
 
 // The demo scene's image pass at 320 × 180, geometry only.
 struct DemoPass {
@@ -115,11 +113,11 @@ void CheckInterpolation() {
         const PixelBarycentrics expected =
             facet::interpolate_pixel(pass.triangles[id], attributes, x, y, true);
         for (int k = 0; k < 3; ++k) {
-          ASSERT_LE(error(got[k][lane], expected.b[k]), kTolerance)
+          ASSERT_LE(lane_error(got[k][lane], expected.b[k]), kLaneTolerance)
               << "b on " << hwy::TargetName(HWY_TARGET) << ", triangle " << id;
-          ASSERT_LE(error(got[3 + k][lane], expected.db_dx[k]), kTolerance)
+          ASSERT_LE(lane_error(got[3 + k][lane], expected.db_dx[k]), kLaneTolerance)
               << "db_dx on " << hwy::TargetName(HWY_TARGET) << ", triangle " << id;
-          ASSERT_LE(error(got[6 + k][lane], expected.db_dy[k]), kTolerance)
+          ASSERT_LE(lane_error(got[6 + k][lane], expected.db_dy[k]), kLaneTolerance)
               << "db_dy on " << hwy::TargetName(HWY_TARGET) << ", triangle " << id;
           ASSERT_EQ(plain_b[k][lane], got[k][lane]) << "b without derivatives";
         }
@@ -128,9 +126,11 @@ void CheckInterpolation() {
         const glm::vec3 expected_p = facet::interpolate_vertex(d.world, source, b);
         const glm::vec2 expected_uv = facet::interpolate_vertex(d.uv, source, b);
         for (int c = 0; c < 3; ++c)
-          ASSERT_LE(error(p[c][lane], expected_p[c]), kTolerance) << hwy::TargetName(HWY_TARGET);
+          ASSERT_LE(lane_error(p[c][lane], expected_p[c]), kLaneTolerance)
+              << hwy::TargetName(HWY_TARGET);
         for (int c = 0; c < 2; ++c)
-          ASSERT_LE(error(uv[c][lane], expected_uv[c]), kTolerance) << hwy::TargetName(HWY_TARGET);
+          ASSERT_LE(lane_error(uv[c][lane], expected_uv[c]), kLaneTolerance)
+              << hwy::TargetName(HWY_TARGET);
       }
     }
   }

@@ -1,7 +1,7 @@
 // The lane-wise siblings (core/lanes-inl.h, shading/*-inl.h) against the scalar functions they
 // stand in for, lane by lane on random inputs, on every SIMD target compiled in that this CPU
 // runs (the others are named on stdout): integer results exactly, floating-point ones within
-// kTolerance of the scalar value (relative above 1), the SIMD path's stated tolerance.
+// kLaneTolerance of the scalar value (relative above 1), the SIMD path's stated tolerance.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <random>
 #include <vector>
+
+#include "support/lane_tolerance.h"
 
 // Highway's foreach_target re-includes this file once per SIMD target (HWY_TARGET_INCLUDE).
 #undef HWY_TARGET_INCLUDE
@@ -25,13 +27,8 @@
 #define FACET_TEST_LANES_ONCE
 namespace facet::lanes_test {
 
-constexpr double kTolerance = 1e-4;
-
-// |a − b| / max(1, |b|): relative above 1, absolute below.
-inline double error(double a, double b) {
-  if (std::isnan(a) && std::isnan(b)) return 0.0;
-  return std::abs(a - b) / std::max(1.0, std::abs(b));
-}
+using test::kLaneTolerance;
+using test::lane_error;
 
 inline glm::vec3 random_unit(std::mt19937& rng) {
   std::normal_distribution<float> normal(0.0f, 1.0f);
@@ -124,7 +121,7 @@ std::vector<bool> mask_lanes(DF df, MF m) {
 
 void expect_near3(glm::vec3 lanes, glm::vec3 scalar, const char* what, int trial) {
   for (int c = 0; c < 3; ++c)
-    ASSERT_LE(error(lanes[c], scalar[c]), kTolerance)
+    ASSERT_LE(lane_error(lanes[c], scalar[c]), kLaneTolerance)
         << what << " on " << target() << ", trial " << trial << ", component " << c << ": "
         << lanes[c] << " vs " << scalar[c];
 }
@@ -179,7 +176,7 @@ void CheckPow() {
       }
       hn::Store(pow(df, vx, e), df, out);
       for (size_t lane = 0; lane < hn::Lanes(df); ++lane)
-        ASSERT_LE(error(out[lane], std::pow(x[lane], e)), kTolerance)
+        ASSERT_LE(lane_error(out[lane], std::pow(x[lane], e)), kLaneTolerance)
             << "pow on " << target() << ": " << x[lane] << "^" << e;
     }
   }
@@ -390,7 +387,8 @@ void CheckTrilinear() {
     for (size_t lane = 0; lane < hn::Lanes(df); ++lane) {
       const UvGradient g{{dx[0][lane], dx[1][lane]}, {dy[0][lane], dy[1][lane]}};
       const float expected_lod = texture_lod(view, g);
-      ASSERT_LE(error(lods[lane], expected_lod), kTolerance) << "texture_lod on " << target();
+      ASSERT_LE(lane_error(lods[lane], expected_lod), kLaneTolerance)
+          << "texture_lod on " << target();
       // At the scalar λ, so that a λ on a level boundary picks the scalar's levels.
       const glm::vec4 expected = sample_trilinear(view, glm::vec2(u[lane], v[lane]), expected_lod);
       expect_near3(rgb[lane], glm::vec3(expected), "sample_trilinear", trial);
@@ -437,7 +435,8 @@ void CheckShadowLookups() {
           continue;
         }
         expect_near3(q[lane], scalar_q[lane], "shadow_lookup_point", trial);
-        ASSERT_LE(error(visibility[lane], shadow_visibility(view, scalar_q[lane])), kTolerance)
+        ASSERT_LE(lane_error(visibility[lane], shadow_visibility(view, scalar_q[lane])),
+                  kLaneTolerance)
             << "shadow_visibility on " << target() << ", light type " << int(light.type);
       }
     }
