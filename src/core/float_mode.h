@@ -5,7 +5,7 @@
 // assist, ~35 ns instead of ~1 (measured in a loop of mulps). Shading meets such values for real
 // (a specular max(0, n·h)^Ns of 0.05^32 is 2e-42), and GCC's vectoriser packs glm::vec3 maths
 // into four-lane operations whose fourth lane is whatever the stack held, often an integer whose
-// bits read as a subnormal: seed.json's shade stage took 8.5 or 16.5 ms on one thread depending
+// bits read as a subnormal: seed.json's shade stage took once or twice as long depending
 // only on the stack layout of the caller. Values below 1.2e-38 do not change an 8-bit image, and
 // every thread of a frame uses the same mode, so images stay identical for every thread count.
 #pragma once

@@ -22,8 +22,7 @@ namespace {
 // tile is left to start last while the other workers idle (ties in tile order), and the empty
 // ones spread evenly between them. An empty tile is a background fill, bound by memory writes:
 // spread out, one worker's fills overlap the others' shading instead of every worker filling at
-// once at the end (seed.json's resolve on 2 threads: 0.57 -> 0.49 ms). Every tile is drawn on
-// its own, so the order never changes the image.
+// once at the end. Every tile is drawn on its own, so the order never changes the image.
 void order_tiles(const TileBins& bins, std::vector<int>& drawn, std::vector<int>& order) {
   drawn.clear();
   order.clear();

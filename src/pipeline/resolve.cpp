@@ -46,8 +46,8 @@ void resolve_rect(const ResolveTarget& target, const PixelRect& rect) {
 
 // The output rows of a tile are a framebuffer row apart: a stride the hardware prefetchers do
 // not follow, so each row's lines would be fetched for writing one miss at a time. Asking for
-// them four rows ahead overlaps the misses (seed.json's resolve, background tiles included:
-// 0.68 -> 0.50 ms on 2 threads).
+// them four rows ahead overlaps the misses (a quarter off seed.json's resolve when it was
+// added).
 void prefetch_row(const Framebuffer& out, size_t first, int pixels) {
   for (int i = 0; i < pixels * 4; i += 64) {
     __builtin_prefetch(&out.rgba8[first * 4 + i], 1);

@@ -27,8 +27,8 @@ FrameView shadow_face_view(const ShadowMap& map, const ShadowFace& face) {
 namespace {
 
 // A scene this small is drawn a face per worker: a face's vertex, setup and bin stages are too
-// short to share between workers (seed.json's six faces of 5k triangles: 0.74 ms a face at a
-// time on 2 threads, 0.84 ms on one), so the faces are spread over the workers instead, and
+// short to share between workers (seed.json's six faces of 5k triangles gain almost nothing from
+// a second thread a face at a time), so the faces are spread over the workers instead, and
 // every face's tiles then go through one parallel raster pass. Larger scenes are drawn a face at
 // a time by every worker, and keep one face's geometry in memory, not six.
 constexpr size_t kFacesAtOnceTriangles = 16384;
@@ -104,8 +104,8 @@ bool run_shadow_maps(const SceneData& scene, const RenderOptions& options, int t
   if (scene.triangle_count() <= kFacesAtOnceTriangles) {
     if (int(work.faces.size()) < faces) work.faces.resize(faces);
     // The costliest faces first, judged by the triangles each had last frame: the faces of one
-    // light differ tenfold (seed.json: 0.42 ms for the face the model fills, 0.01 for empty
-    // ones), and a costly face taken last would leave the other workers idle.
+    // light differ many times over (the face a model fills against the empty ones), and a
+    // costly face taken last would leave the other workers idle.
     // Task `faces` is the alongside work, costed as a face of every triangle.
     const int tasks = faces + (alongside.run ? 1 : 0);
     work.face_order.resize(tasks);
