@@ -40,14 +40,15 @@ void add_render_flags(CLI::App& app, RenderFlags& f) {
   app.add_option("--size", f.size, "image size WxH");
   app.add_option("--msaa", f.msaa, "MSAA samples per pixel: 1, 2, 4 or 8");
   app.add_option("--ssaa", f.ssaa, "supersampling: N×N shaded samples per pixel");
-  app.add_option("--filter", f.filter, "texture filter: nearest, bilinear, trilinear, anisotropic");
+  app.add_option("--filter", f.filter,
+                 "texture filter: " + facet::enum_name_list<facet::TextureFilter>());
   app.add_option("--anisotropy", f.anisotropy,
                  "maximum anisotropy for the anisotropic filter (1..16)");
-  app.add_option("--shadows", f.shadows, "shadows: off, map, ray");
+  app.add_option("--shadows", f.shadows, "shadows: " + facet::enum_name_list<facet::ShadowMode>());
   app.add_option("--shadow-map-size", f.shadow_map_size, "shadow map size in texels");
-  app.add_option("--cull", f.cull, "face culling: back, front, none");
+  app.add_option("--cull", f.cull, "face culling: " + facet::enum_name_list<facet::CullMode>());
   app.add_option("--threads", f.threads, "worker threads (0 = all cores)");
-  app.add_option("--backend", f.backend, "cpu or cuda");
+  app.add_option("--backend", f.backend, "renderer: " + facet::enum_name_list<facet::Backend>());
   app.add_option("--camera-pos", f.camera_pos, "camera position x,y,z");
   app.add_option("--look-at", f.look_at, "camera target x,y,z");
   app.add_option("--up", f.up, "camera up vector x,y,z");
@@ -88,17 +89,6 @@ facet::Vec3 parse_vec3(const std::string& text, const char* flag) {
   return v;
 }
 
-template <typename Enum>
-Enum parse_choice(const std::string& text, const char* flag,
-                  std::initializer_list<std::pair<const char*, Enum>> names) {
-  std::string list;
-  for (const auto& [name, value] : names) {
-    if (text == name) return value;
-    list += std::string(list.empty() ? "" : ", ") + name;
-  }
-  throw facet::InputError(std::string(flag) + " must be one of " + list + ", not \"" + text + "\"");
-}
-
 facet::Scene load_scene(const RenderFlags& f) {
   std::error_code ec;
   if (!f.limits.sandbox.empty() && !std::filesystem::is_directory(f.limits.sandbox, ec))
@@ -129,26 +119,10 @@ facet::Scene load_scene(const RenderFlags& f) {
   if (f.threads) o.threads = *f.threads;
   if (f.cache_shadows) o.cache_shadows = true;
   if (f.exposure) o.exposure = *f.exposure;
-  if (f.filter)
-    o.filter =
-        parse_choice<facet::TextureFilter>(*f.filter, "--filter",
-                                           {{"nearest", facet::TextureFilter::kNearest},
-                                            {"bilinear", facet::TextureFilter::kBilinear},
-                                            {"trilinear", facet::TextureFilter::kTrilinear},
-                                            {"anisotropic", facet::TextureFilter::kAnisotropic}});
-  if (f.shadows)
-    o.shadows = parse_choice<facet::ShadowMode>(*f.shadows, "--shadows",
-                                                {{"off", facet::ShadowMode::kOff},
-                                                 {"map", facet::ShadowMode::kMap},
-                                                 {"ray", facet::ShadowMode::kRay}});
-  if (f.cull)
-    o.cull = parse_choice<facet::CullMode>(*f.cull, "--cull",
-                                           {{"back", facet::CullMode::kBack},
-                                            {"front", facet::CullMode::kFront},
-                                            {"none", facet::CullMode::kNone}});
-  if (f.backend)
-    o.backend = parse_choice<facet::Backend>(
-        *f.backend, "--backend", {{"cpu", facet::Backend::kCpu}, {"cuda", facet::Backend::kCuda}});
+  if (f.filter) o.filter = facet::parse_enum<facet::TextureFilter>(*f.filter, "--filter");
+  if (f.shadows) o.shadows = facet::parse_enum<facet::ShadowMode>(*f.shadows, "--shadows");
+  if (f.cull) o.cull = facet::parse_enum<facet::CullMode>(*f.cull, "--cull");
+  if (f.backend) o.backend = facet::parse_enum<facet::Backend>(*f.backend, "--backend");
   if (f.camera_pos) c.position = parse_vec3(*f.camera_pos, "--camera-pos");
   if (f.look_at) c.look_at = parse_vec3(*f.look_at, "--look-at");
   if (f.up) c.up = parse_vec3(*f.up, "--up");

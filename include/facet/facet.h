@@ -9,6 +9,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace facet {
@@ -47,6 +48,55 @@ enum class TextureFilter { kNearest, kBilinear, kTrilinear, kAnisotropic };
 enum class CullMode { kBack, kFront, kNone };
 enum class ShadowMode { kOff, kMap, kRay };
 enum class Backend { kCpu, kCuda };  // kCuda: the CUDA backend (src/cuda/), where compiled in
+
+// How the command line and scene files spell each value (SPEC §2, §3), in the order of the
+// enum's values: the one table per enum that parsing, error messages, --help and the viewer's
+// HUD all read.
+template <typename Enum>
+struct EnumNames;
+template <>
+struct EnumNames<TextureFilter> {
+  static constexpr std::array<std::string_view, 4> kNames = {"nearest", "bilinear", "trilinear",
+                                                             "anisotropic"};
+};
+template <>
+struct EnumNames<CullMode> {
+  static constexpr std::array<std::string_view, 3> kNames = {"back", "front", "none"};
+};
+template <>
+struct EnumNames<ShadowMode> {
+  static constexpr std::array<std::string_view, 3> kNames = {"off", "map", "ray"};
+};
+template <>
+struct EnumNames<Backend> {
+  static constexpr std::array<std::string_view, 2> kNames = {"cpu", "cuda"};
+};
+
+template <typename Enum>
+constexpr std::string_view enum_name(Enum value) {
+  return EnumNames<Enum>::kNames[size_t(value)];
+}
+
+// Every name of Enum's values, comma-separated: "nearest, bilinear, trilinear, anisotropic".
+template <typename Enum>
+std::string enum_name_list() {
+  std::string list;
+  for (std::string_view name : EnumNames<Enum>::kNames) (list += list.empty() ? "" : ", ") += name;
+  return list;
+}
+
+// The value named `text`. Any other text is an InputError at FILE:LINE (left out as InputError
+// leaves them out): `WHAT must be one of nearest, bilinear, trilinear, anisotropic, not "TEXT"`.
+template <typename Enum>
+Enum parse_enum(std::string_view text, const std::string& what, const std::string& file = {},
+                int line = 0) {
+  const auto& names = EnumNames<Enum>::kNames;
+  for (size_t i = 0; i < names.size(); ++i)
+    if (names[i] == text) return Enum(i);
+  throw InputError(
+      file, line,
+      what + " must be one of " + enum_name_list<Enum>() + ", not \"" + std::string(text) + "\"");
+}
 
 // The "image" and "render" blocks of a scene file (SPEC §3), with their defaults.
 struct RenderOptions {

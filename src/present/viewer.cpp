@@ -41,32 +41,6 @@ constexpr double kMaxStepSeconds = 0.1;
 constexpr double kFpsSmoothing = 0.2;
 constexpr double kNoticeSeconds = 3;
 
-const char* filter_name(TextureFilter f) {
-  switch (f) {
-    case TextureFilter::kNearest:
-      return "nearest";
-    case TextureFilter::kBilinear:
-      return "bilinear";
-    case TextureFilter::kTrilinear:
-      return "trilinear";
-    case TextureFilter::kAnisotropic:
-      return "anisotropic";
-  }
-  return "?";
-}
-
-const char* shadow_name(ShadowMode s) {
-  switch (s) {
-    case ShadowMode::kOff:
-      return "off";
-    case ShadowMode::kMap:
-      return "map";
-    case ShadowMode::kRay:
-      return "ray";
-  }
-  return "?";
-}
-
 // The F1 overlay; a tab separates the key column from its meaning. README.md has the same table.
 const std::vector<std::string> kHelp = {
     "W / S\tforward / back",
@@ -238,7 +212,7 @@ void Viewer::decorate(Framebuffer& frame, const FrameRequest& request, const Fra
         fmt::format("triangles {} in, {} after culling, {} drawn", stats.triangles_in,
                     stats.triangles_after_cull, stats.triangles_after_clip),
         fmt::format("{}x{}  msaa {}  filter {}  shadows {}  wireframe {}", o.width, o.height,
-                    o.msaa, filter_name(o.filter), shadow_name(o.shadows),
+                    o.msaa, enum_name(o.filter), enum_name(o.shadows),
                     request.wireframe ? "on" : "off"),
         "F1: keys"};
     if (request.ray_notice) lines.push_back("ray shadows: not in this build (no Embree)");

@@ -10,6 +10,10 @@
 namespace facet {
 
 enum class NormalsMode { kFile, kFlat, kSmooth };
+template <>
+struct EnumNames<NormalsMode> {
+  static constexpr std::array<std::string_view, 3> kNames = {"file", "flat", "smooth"};
+};
 
 // `file`: the file's normals, flat face normals on faces that have none; `flat`: face normals;
 // `smooth`: area-weighted vertex normals over all faces sharing a position.

@@ -72,6 +72,10 @@ struct Object {
 };
 
 enum class LightType { kPoint, kSpot, kDirectional };
+template <>
+struct EnumNames<LightType> {
+  static constexpr std::array<std::string_view, 3> kNames = {"point", "spot", "directional"};
+};
 
 struct Light {
   LightType type = LightType::kPoint;

@@ -106,18 +106,11 @@ class SceneFileReader {
   }
 
   template <typename Enum>
-  Enum choice(const JsonNode& object, const char* key, Enum fallback,
-              std::initializer_list<std::pair<const char*, Enum>> names) const {
+  Enum choice(const JsonNode& object, const char* key, Enum fallback) const {
     const JsonNode* node = find(object, key);
     if (!node) return fallback;
     expect_kind(*node, Kind::kString, "\"" + std::string(key) + "\"");
-    std::string list;
-    for (const auto& [name, value] : names) {
-      if (node->string == name) return value;
-      list += std::string(list.empty() ? "" : ", ") + name;
-    }
-    fail(*node,
-         "\"" + std::string(key) + "\" must be one of " + list + ", not \"" + node->string + "\"");
+    return parse_enum<Enum>(node->string, "\"" + std::string(key) + "\"", file_, node->line);
   }
 
   bool boolean(const JsonNode& object, const char* key, bool fallback) const {
@@ -178,22 +171,13 @@ void read_render(const SceneFileReader& r, const JsonNode& node, RenderOptions& 
   if (options.msaa * options.ssaa * options.ssaa > limits.max_samples_per_pixel)
     r.fail(node, "msaa × ssaa² exceeds " + std::to_string(limits.max_samples_per_pixel) +
                      " samples per pixel");
-  options.filter = r.choice(node, "filter", options.filter,
-                            {{"nearest", TextureFilter::kNearest},
-                             {"bilinear", TextureFilter::kBilinear},
-                             {"trilinear", TextureFilter::kTrilinear},
-                             {"anisotropic", TextureFilter::kAnisotropic}});
+  options.filter = r.choice(node, "filter", options.filter);
   options.anisotropy = r.integer(node, "anisotropy", options.anisotropy, 1, 16);
-  options.shadows =
-      r.choice(node, "shadows", options.shadows,
-               {{"off", ShadowMode::kOff}, {"map", ShadowMode::kMap}, {"ray", ShadowMode::kRay}});
+  options.shadows = r.choice(node, "shadows", options.shadows);
   options.shadow_map_size = r.integer(node, "shadow_map_size", options.shadow_map_size, 16, 16384);
-  options.cull =
-      r.choice(node, "cull", options.cull,
-               {{"back", CullMode::kBack}, {"front", CullMode::kFront}, {"none", CullMode::kNone}});
-  std::string backend =
-      r.choice<std::string>(node, "backend", "cpu", {{"cpu", "cpu"}, {"cuda", "cuda"}});
-  if (backend == "cuda")
+  options.cull = r.choice(node, "cull", options.cull);
+  options.backend = r.choice(node, "backend", options.backend);
+  if (options.backend == Backend::kCuda)
     r.fail(*SceneFileReader::find(node, "backend"),
            "the CUDA backend is not compiled into this build of facet");
   options.threads = r.integer(node, "threads", options.threads, 0, 1024);
@@ -203,10 +187,7 @@ void read_render(const SceneFileReader& r, const JsonNode& node, RenderOptions& 
 Light read_light(const SceneFileReader& r, const JsonNode& node) {
   r.expect_kind(node, Kind::kObject, "a light");
   Light light;
-  light.type = r.choice(node, "type", LightType::kPoint,
-                        {{"point", LightType::kPoint},
-                         {"spot", LightType::kSpot},
-                         {"directional", LightType::kDirectional}});
+  light.type = r.choice(node, "type", LightType::kPoint);
   if (!SceneFileReader::find(node, "type")) r.fail(node, "a light needs a \"type\"");
   light.color = r.vec3(node, "color", glm::vec3(1.0f));
   auto direction = [&](const char* key) {
@@ -307,10 +288,7 @@ void read_object(const SceneFileReader& r, const JsonNode& node, const std::stri
                                                          "tube", "segments", "rings"};
     for (const auto& [key, value] : node.members)
       if (primitive_keys.count(key)) r.fail(value, "\"" + key + "\" applies only to primitives");
-    NormalsMode mode = r.choice(node, "normals", NormalsMode::kFile,
-                                {{"file", NormalsMode::kFile},
-                                 {"flat", NormalsMode::kFlat},
-                                 {"smooth", NormalsMode::kSmooth}});
+    NormalsMode mode = r.choice(node, "normals", NormalsMode::kFile);
     r.expect_kind(*mesh, Kind::kString, "\"mesh\"");
     std::string path = (std::filesystem::path(folder) / mesh->string).lexically_normal().string();
     const SceneBuilder::LoadedModel& model = builder.model(path, mode);

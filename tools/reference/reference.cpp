@@ -766,9 +766,9 @@ void add_flags(CLI::App& app, Flags& f) {
   app.add_option("--size", f.size, "image size WxH");
   app.add_option("--msaa", f.msaa, "MSAA samples per pixel: 1 or 4 (all llvmpipe offers)");
   app.add_option("--ssaa", f.ssaa, "supersampling: N×N samples per pixel, averaged on the CPU");
-  app.add_option("--filter", f.filter, "texture filter: nearest, bilinear, trilinear, anisotropic");
+  app.add_option("--filter", f.filter, "texture filter: " + enum_name_list<TextureFilter>());
   app.add_option("--anisotropy", f.anisotropy, "maximum anisotropy (1..16)");
-  app.add_option("--cull", f.cull, "face culling: back, front, none");
+  app.add_option("--cull", f.cull, "face culling: " + enum_name_list<CullMode>());
   app.add_option("--shadows", f.shadows, "shadows: off or map (ray is facet's alone)");
   app.add_option("--shadow-map-size", f.shadow_map_size, "shadow map texels on a side");
   app.add_option("--edge-attributes", f.edge_attributes,
@@ -803,22 +803,9 @@ Scene load_scene(const Flags& f) {
   if (f.ssaa) o.ssaa = *f.ssaa;
   if (f.anisotropy) o.anisotropy = *f.anisotropy;
   if (f.exposure) o.exposure = *f.exposure;
-  if (f.filter)
-    o.filter = parse_choice<TextureFilter>(*f.filter, "--filter",
-                                           {{"nearest", TextureFilter::kNearest},
-                                            {"bilinear", TextureFilter::kBilinear},
-                                            {"trilinear", TextureFilter::kTrilinear},
-                                            {"anisotropic", TextureFilter::kAnisotropic}});
-  if (f.cull)
-    o.cull = parse_choice<CullMode>(
-        *f.cull, "--cull",
-        {{"back", CullMode::kBack}, {"front", CullMode::kFront}, {"none", CullMode::kNone}});
-
-  if (f.shadows)
-    o.shadows = parse_choice<ShadowMode>(
-        *f.shadows, "--shadows",
-        {{"off", ShadowMode::kOff}, {"map", ShadowMode::kMap}, {"ray", ShadowMode::kRay}});
-
+  if (f.filter) o.filter = parse_enum<TextureFilter>(*f.filter, "--filter");
+  if (f.cull) o.cull = parse_enum<CullMode>(*f.cull, "--cull");
+  if (f.shadows) o.shadows = parse_enum<ShadowMode>(*f.shadows, "--shadows");
   if (o.msaa != 1 && o.msaa != 4)
     throw InputError(fmt::format("msaa {}: llvmpipe offers only 1 or 4 samples per pixel", o.msaa));
   if (o.ssaa < 1 || o.ssaa > 8) throw InputError("ssaa must be in 1..8");
@@ -936,13 +923,12 @@ int run_bench(const Flags& f, int frames, int warmup, bool cache_shadows) {
   }
   check_gl("the benchmark frames");
   const char* threads = std::getenv("LP_NUM_THREADS");
-  const char* filters[] = {"nearest", "bilinear", "trilinear", "anisotropic"};
   // The features timed, so that a comparison can show both sides drew the same work.
   fmt::print(
       "{{\"frames\":{},\"width\":{},\"height\":{},\"triangles\":{},\"msaa\":{},\"ssaa\":{},"
       "\"filter\":\"{}\",\"shadow_map_faces\":{},\"shadow_map_size\":{},\"lp_num_threads\":{},"
       "\"renderer\":{},\"mesa\":{},\"median_ms\":{:.3f},\"min_ms\":{:.3f}}}\n",
-      frames, o.width, o.height, scene.info().triangles, o.msaa, o.ssaa, filters[int(o.filter)],
+      frames, o.width, o.height, scene.info().triangles, o.msaa, o.ssaa, enum_name(o.filter),
       gl.shadow_face_count(), o.shadows == ShadowMode::kMap ? o.shadow_map_size : 0,
       threads ? json_string(threads) : "null", json_string(context.renderer()),
       json_string(context.mesa_version()), median(times),
