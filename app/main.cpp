@@ -126,10 +126,7 @@ facet::Scene load_scene(const RenderFlags& f) {
   if (f.camera_pos) c.position = parse_vec3(*f.camera_pos, "--camera-pos");
   if (f.look_at) c.look_at = parse_vec3(*f.look_at, "--look-at");
   if (f.up) c.up = parse_vec3(*f.up, "--up");
-  if (f.fov) {
-    if (!(*f.fov > 0.0f && *f.fov < 180.0f)) throw facet::InputError("--fov must be in (0, 180)");
-    c.fov_y_degrees = *f.fov;
-  }
+  if (f.fov) c.fov_y_degrees = *f.fov;
   return scene;
 }
 

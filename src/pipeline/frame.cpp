@@ -6,13 +6,13 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 #include <string>
 #include <thread>
 
 #include "core/float_mode.h"
 #include "parallel/parallel_for.h"
+#include "scene/option_ranges.h"
 
 namespace facet {
 namespace {
@@ -99,48 +99,15 @@ uint64_t frame_bytes(const RenderOptions& o, const SceneData* scene) {
 }  // namespace
 
 void validate_options(const RenderOptions& o, const Limits& limits, const SceneData* scene) {
-  auto fail = [](const std::string& message) { throw InputError(message); };
-  if (o.width < 1 || o.height < 1 || o.width > limits.max_output_dimension ||
-      o.height > limits.max_output_dimension)
-    fail("image size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
-         " is outside 1.." + std::to_string(limits.max_output_dimension));
-  if (o.msaa != 1 && o.msaa != 2 && o.msaa != 4 && o.msaa != 8) fail("msaa must be 1, 2, 4 or 8");
-  if (o.ssaa < 1) fail("ssaa must be at least 1");
-  if (o.msaa * o.ssaa * o.ssaa > limits.max_samples_per_pixel)
-    fail("msaa × ssaa² = " + std::to_string(o.msaa * o.ssaa * o.ssaa) + " exceeds " +
-         std::to_string(limits.max_samples_per_pixel) + " samples per pixel");
-  if (int64_t(o.width) * o.ssaa > limits.max_output_dimension ||
-      int64_t(o.height) * o.ssaa > limits.max_output_dimension)
-    fail("the supersampled image would be over " + std::to_string(limits.max_output_dimension) +
-         " pixels on a side");
-  if (o.anisotropy < 1 || o.anisotropy > 16) fail("anisotropy must be in 1..16");
-  if (o.seed_method && (o.msaa != 1 || o.ssaa != 1))
-    fail("the seed method has one sample per pixel");
-  if (o.threads < 0 || o.threads > 1024) fail("threads must be in 0..1024 (0 = all cores)");
+  validate_option_ranges(o, limits);
   // (The CUDA backend traces its own BVH, shading/bvh.h.)
   if (o.shadows == ShadowMode::kRay && !kRayShadowsAvailable && o.backend == Backend::kCpu)
-    fail("ray shadows need Embree, which this build lacks");
-  if (o.shadow_map_size < 16 || o.shadow_map_size > 16384)
-    fail("shadow map size must be in 16..16384");
-  if (!(o.exposure >= 0.0f) || !std::isfinite(o.exposure)) fail("exposure must be finite and >= 0");
+    throw InputError("ray shadows need Embree, which this build lacks");
   // Sizes are in range here, so the estimate cannot overflow.
   if (const uint64_t bytes = frame_bytes(o, scene); bytes > limits.max_frame_bytes)
     throw LimitError("the frame needs about " + std::to_string(bytes >> 20) +
                      " MiB (image, samples and shadow maps), over the memory limit of " +
                      std::to_string(limits.max_frame_bytes >> 20) + " MiB (--max-memory)");
-}
-
-void validate_camera(const Camera& c) {
-  auto finite = [](const Vec3& v) {
-    return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
-  };
-  if (!finite(c.position) || !finite(c.look_at) || !finite(c.up))
-    throw InputError("the camera's position, look_at and up must be finite");
-  if (!(c.fov_y_degrees > 0.0f && c.fov_y_degrees < 180.0f))
-    throw InputError("the camera's fov_y must be in (0, 180) degrees");
-  // The setup stage relies on near > 0: clipping at z = -w then keeps w > 0 (SPEC §4).
-  if (!(c.near_plane > 0.0f && c.far_plane > c.near_plane && std::isfinite(c.far_plane)))
-    throw InputError("the camera needs 0 < near < far, both finite");
 }
 
 FrameView camera_view(const Camera& camera, const RenderOptions& options) {

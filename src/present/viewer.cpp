@@ -26,6 +26,7 @@
 #include "present/presenter.h"
 #include "present/text_overlay.h"
 #include "present/wireframe.h"
+#include "scene/option_ranges.h"
 
 namespace facet {
 namespace {
@@ -445,6 +446,7 @@ int run_viewer(Scene& scene, const ViewerOptions& options) {
   // Refuse bad options before a window opens; frame-time errors still come from the thread.
   const RenderOptions& o = scene.options();
   validate_options(o, scene.data().limits);
+  validate_camera(scene.camera());
 
   std::unique_ptr<Presenter> presenter;
 #if FACET_HAVE_SDL2

@@ -1,5 +1,7 @@
 #include "scene/scene_loader.h"
 
+#include <fmt/core.h>
+
 #include <cmath>
 #include <filesystem>
 #include <glm/gtc/matrix_transform.hpp>
@@ -7,12 +9,19 @@
 
 #include "io/image_io.h"
 #include "scene/json_reader.h"
+#include "scene/option_ranges.h"
 #include "scene/primitives.h"
 
 namespace facet {
 namespace {
 
 using Kind = JsonNode::Kind;
+
+// A key as messages name it. (Not "\"" + std::string(key) + ...: GCC 12 warns of an overlapping
+// memcpy in the insert that operator+ makes of it, a false -Wrestrict.)
+std::string quoted_key(std::string_view key) {
+  return fmt::format("\"{}\"", key);
+}
 
 // Reads typed values out of one scene file's JSON tree; every complaint names the file and the
 // line of the offending key.
@@ -48,32 +57,27 @@ class SceneFileReader {
   }
 
   double number(const JsonNode& node, const std::string& what) const {
-    expect_kind(node, Kind::kNumber, "\"" + what + "\"");
-    if (!std::isfinite(node.number)) fail(node, "\"" + what + "\" must be finite");
+    expect_kind(node, Kind::kNumber, quoted_key(what));
+    if (!kFinite.contains(node.number)) fail(node, NamedRange{what.c_str(), kFinite}.complaint());
     return node.number;
   }
 
-  float number(const JsonNode& object, const char* key, float fallback, float lo, float hi) const {
-    const JsonNode* node = find(object, key);
+  // The number at key `value.name` as a T (float or int) in value.range, or `fallback` where
+  // there is none. Checked again as stored: a double just inside an open bound may round onto it.
+  template <typename T>
+  T ranged(const JsonNode& object, const NamedRange& value, T fallback) const {
+    const JsonNode* node = find(object, value.name);
     if (!node) return fallback;
-    double value = number(*node, key);
-    if (value < lo || value > hi) fail(*node, fmt_range(key, lo, hi));
-    return float(value);
-  }
-
-  int integer(const JsonNode& object, const char* key, int fallback, int lo, int hi) const {
-    const JsonNode* node = find(object, key);
-    if (!node) return fallback;
-    double value = number(*node, key);
-    if (value != std::floor(value) || value < lo || value > hi)
-      fail(*node, "\"" + std::string(key) + "\" must be an integer in [" + std::to_string(lo) +
-                      ", " + std::to_string(hi) + "]");
-    return int(value);
+    expect_kind(*node, Kind::kNumber, quoted_key(value.name));
+    const double number = node->number;
+    if (!value.range.contains(number) || !value.range.contains(T(number)))
+      fail(*node, value.complaint());
+    return T(number);
   }
 
   glm::vec3 vec3(const JsonNode& node, const char* key) const {
-    expect_kind(node, Kind::kArray, "\"" + std::string(key) + "\"");
-    if (node.items.size() != 3) fail(node, "\"" + std::string(key) + "\" must have 3 numbers");
+    expect_kind(node, Kind::kArray, quoted_key(key));
+    if (node.items.size() != 3) fail(node, quoted_key(key) + " must have 3 numbers");
     return {float(number(node.items[0], key)), float(number(node.items[1], key)),
             float(number(node.items[2], key))};
   }
@@ -84,8 +88,8 @@ class SceneFileReader {
   glm::vec2 vec2(const JsonNode& object, const char* key, glm::vec2 fallback) const {
     const JsonNode* node = find(object, key);
     if (!node) return fallback;
-    expect_kind(*node, Kind::kArray, "\"" + std::string(key) + "\"");
-    if (node->items.size() != 2) fail(*node, "\"" + std::string(key) + "\" must have 2 numbers");
+    expect_kind(*node, Kind::kArray, quoted_key(key));
+    if (node->items.size() != 2) fail(*node, quoted_key(key) + " must have 2 numbers");
     return {float(number(node->items[0], key)), float(number(node->items[1], key))};
   }
   // A number (uniform) or [x, y, z].
@@ -94,14 +98,14 @@ class SceneFileReader {
     if (!node) return fallback;
     if (node->kind == Kind::kNumber) return glm::vec3(float(number(*node, key)));
     if (node->kind != Kind::kArray)
-      fail(*node, "\"" + std::string(key) + "\" must be a number or an array of 3 numbers");
+      fail(*node, quoted_key(key) + " must be a number or an array of 3 numbers");
     return vec3(*node, key);
   }
 
   std::string string(const JsonNode& object, const char* key, const std::string& fallback) const {
     const JsonNode* node = find(object, key);
     if (!node) return fallback;
-    expect_kind(*node, Kind::kString, "\"" + std::string(key) + "\"");
+    expect_kind(*node, Kind::kString, quoted_key(key));
     return node->string;
   }
 
@@ -109,29 +113,27 @@ class SceneFileReader {
   Enum choice(const JsonNode& object, const char* key, Enum fallback) const {
     const JsonNode* node = find(object, key);
     if (!node) return fallback;
-    expect_kind(*node, Kind::kString, "\"" + std::string(key) + "\"");
-    return parse_enum<Enum>(node->string, "\"" + std::string(key) + "\"", file_, node->line);
+    expect_kind(*node, Kind::kString, quoted_key(key));
+    return parse_enum<Enum>(node->string, quoted_key(key), file_, node->line);
   }
 
   bool boolean(const JsonNode& object, const char* key, bool fallback) const {
     const JsonNode* node = find(object, key);
     if (!node) return fallback;
-    expect_kind(*node, Kind::kBool, "\"" + std::string(key) + "\"");
+    expect_kind(*node, Kind::kBool, quoted_key(key));
     return node->boolean;
   }
 
   const std::string& file() const { return file_; }
 
  private:
-  static std::string fmt_range(const char* key, float lo, float hi) {
-    char buffer[160];
-    std::snprintf(buffer, sizeof buffer, "\"%s\" must be in [%g, %g]", key, lo, hi);
-    return buffer;
-  }
   std::string file_;
 };
 
-constexpr float kHuge = 1e30f;
+// The ranges of the values that are not render options (lights, materials, primitives).
+constexpr ValueRange kNonNegative{ValueRange::kClosed, 0, 1e30};
+constexpr ValueRange kSpotAngle{ValueRange::kClosed, 0, 90};
+constexpr ValueRange kGridSize{ValueRange::kIntegers, 3, 4096};
 
 void read_camera(const SceneFileReader& r, const JsonNode& node, Camera& camera) {
   r.expect_keys(node, "\"camera\"", {"position", "look_at", "up", "fov_y", "near", "far"});
@@ -140,18 +142,18 @@ void read_camera(const SceneFileReader& r, const JsonNode& node, Camera& camera)
   camera.position = to_array(r.vec3(node, "position", from_array(camera.position)));
   camera.look_at = to_array(r.vec3(node, "look_at", from_array(camera.look_at)));
   camera.up = to_array(r.vec3(node, "up", from_array(camera.up)));
-  camera.fov_y_degrees = r.number(node, "fov_y", camera.fov_y_degrees, 0.01f, 179.0f);
-  camera.near_plane = r.number(node, "near", camera.near_plane, 1e-6f, kHuge);
-  camera.far_plane = r.number(node, "far", camera.far_plane, 1e-6f, kHuge);
-  if (camera.far_plane <= camera.near_plane)
-    r.fail(node, "camera \"far\" must be greater than \"near\"");
+  camera.fov_y_degrees = r.ranged(node, kFovY, camera.fov_y_degrees);
+  camera.near_plane = r.ranged(node, kNearPlane, camera.near_plane);
+  camera.far_plane = r.ranged(node, kFarPlane, camera.far_plane);
+  if (const auto error = depth_range_error(camera.near_plane, camera.far_plane))
+    r.fail(node, *error);
 }
 
 void read_image(const SceneFileReader& r, const JsonNode& node, RenderOptions& options,
                 const Limits& limits) {
   r.expect_keys(node, "\"image\"", {"width", "height", "background"});
-  options.width = r.integer(node, "width", options.width, 1, limits.max_output_dimension);
-  options.height = r.integer(node, "height", options.height, 1, limits.max_output_dimension);
+  options.width = r.ranged(node, image_width_range(limits), options.width);
+  options.height = r.ranged(node, image_height_range(limits), options.height);
   glm::vec3 background = r.vec3(node, "background", glm::vec3(0.0f));
   options.background = {background.x, background.y, background.z};
 }
@@ -161,27 +163,21 @@ void read_render(const SceneFileReader& r, const JsonNode& node, RenderOptions& 
   r.expect_keys(node, "\"render\"",
                 {"msaa", "ssaa", "filter", "anisotropy", "shadows", "shadow_map_size", "cull",
                  "backend", "threads", "exposure"});
-  if (const JsonNode* msaa = SceneFileReader::find(node, "msaa")) {
-    int value = r.integer(node, "msaa", 1, 1, 8);
-    if (value != 1 && value != 2 && value != 4 && value != 8)
-      r.fail(*msaa, "\"msaa\" must be 1, 2, 4 or 8");
-    options.msaa = value;
-  }
-  options.ssaa = r.integer(node, "ssaa", options.ssaa, 1, 64);  // then bounded by the sample limit
-  if (options.msaa * options.ssaa * options.ssaa > limits.max_samples_per_pixel)
-    r.fail(node, "msaa × ssaa² exceeds " + std::to_string(limits.max_samples_per_pixel) +
-                     " samples per pixel");
+  options.msaa = r.ranged(node, kMsaa, options.msaa);
+  options.ssaa = r.ranged(node, ssaa_range(limits), options.ssaa);
+  if (const auto error = sample_count_error(options.msaa, options.ssaa, limits))
+    r.fail(node, *error);
   options.filter = r.choice(node, "filter", options.filter);
-  options.anisotropy = r.integer(node, "anisotropy", options.anisotropy, 1, 16);
+  options.anisotropy = r.ranged(node, kAnisotropy, options.anisotropy);
   options.shadows = r.choice(node, "shadows", options.shadows);
-  options.shadow_map_size = r.integer(node, "shadow_map_size", options.shadow_map_size, 16, 16384);
+  options.shadow_map_size = r.ranged(node, kShadowMapSize, options.shadow_map_size);
   options.cull = r.choice(node, "cull", options.cull);
   options.backend = r.choice(node, "backend", options.backend);
   if (options.backend == Backend::kCuda)
     r.fail(*SceneFileReader::find(node, "backend"),
            "the CUDA backend is not compiled into this build of facet");
-  options.threads = r.integer(node, "threads", options.threads, 0, 1024);
-  options.exposure = r.number(node, "exposure", options.exposure, 0.0f, kHuge);
+  options.threads = r.ranged(node, kThreads, options.threads);
+  options.exposure = r.ranged(node, kExposure, options.exposure);
 }
 
 Light read_light(const SceneFileReader& r, const JsonNode& node) {
@@ -199,7 +195,7 @@ Light read_light(const SceneFileReader& r, const JsonNode& node) {
     case LightType::kPoint:
       r.expect_keys(node, "a point light", {"type", "position", "color", "power"});
       light.position = r.vec3(node, "position", glm::vec3(0.0f));
-      light.power = r.number(node, "power", 100.0f, 0.0f, kHuge);
+      light.power = r.ranged(node, {"power", kNonNegative}, 100.0f);
       break;
     case LightType::kSpot: {
       r.expect_keys(
@@ -207,9 +203,9 @@ Light read_light(const SceneFileReader& r, const JsonNode& node) {
           {"type", "position", "direction", "color", "power", "inner_angle", "outer_angle"});
       light.position = r.vec3(node, "position", glm::vec3(0.0f));
       light.direction = direction("direction");
-      light.power = r.number(node, "power", 100.0f, 0.0f, kHuge);
-      float inner = r.number(node, "inner_angle", 20.0f, 0.0f, 90.0f);
-      float outer = r.number(node, "outer_angle", 30.0f, 0.0f, 90.0f);
+      light.power = r.ranged(node, {"power", kNonNegative}, 100.0f);
+      float inner = r.ranged(node, {"inner_angle", kSpotAngle}, 20.0f);
+      float outer = r.ranged(node, {"outer_angle", kSpotAngle}, 30.0f);
       if (outer < inner) r.fail(node, "spot \"outer_angle\" must not be less than \"inner_angle\"");
       light.cos_inner = std::cos(glm::radians(inner));
       light.cos_outer = std::cos(glm::radians(outer));
@@ -218,7 +214,7 @@ Light read_light(const SceneFileReader& r, const JsonNode& node) {
     case LightType::kDirectional:
       r.expect_keys(node, "a directional light", {"type", "direction", "color", "irradiance"});
       light.direction = direction("direction");
-      light.irradiance = r.number(node, "irradiance", 1.0f, 0.0f, kHuge);
+      light.irradiance = r.ranged(node, {"irradiance", kNonNegative}, 1.0f);
       break;
   }
   return light;
@@ -240,7 +236,7 @@ void apply_material_overrides(const SceneFileReader& r, const JsonNode& node,
   material.kd = r.vec3(node, "kd", material.kd);
   material.ks = r.vec3(node, "ks", material.ks);
   material.ke = r.vec3(node, "ke", material.ke);
-  material.ns = r.number(node, "ns", material.ns, 0.0f, 1e6f);
+  material.ns = r.ranged(node, {"ns", {ValueRange::kClosed, 0, 1e6}}, material.ns);
   map("map_kd", true, material.map_kd);
   map("map_ks", true, material.map_ks);
   map("map_ke", true, material.map_ke);
@@ -287,7 +283,7 @@ void read_object(const SceneFileReader& r, const JsonNode& node, const std::stri
     static const std::set<std::string> primitive_keys = {"size", "uv_scale", "radius",
                                                          "tube", "segments", "rings"};
     for (const auto& [key, value] : node.members)
-      if (primitive_keys.count(key)) r.fail(value, "\"" + key + "\" applies only to primitives");
+      if (primitive_keys.count(key)) r.fail(value, quoted_key(key) + " applies only to primitives");
     NormalsMode mode = r.choice(node, "normals", NormalsMode::kFile);
     r.expect_kind(*mesh, Kind::kString, "\"mesh\"");
     std::string path = (std::filesystem::path(folder) / mesh->string).lexically_normal().string();
@@ -317,15 +313,16 @@ void read_object(const SceneFileReader& r, const JsonNode& node, const std::stri
     } else if (type == "cube") {
       geometry = make_cube(r.scale3(node, "size", glm::vec3(1.0f)));
     } else if (type == "sphere") {
-      const float radius = r.number(node, "radius", 0.5f, 0.0f, kHuge);
-      const auto [segments, rings] = grid_size(r.integer(node, "segments", 32, 3, 4096),
-                                               r.integer(node, "rings", 16, 2, 4096));
+      const float radius = r.ranged(node, {"radius", kNonNegative}, 0.5f);
+      const auto [segments, rings] =
+          grid_size(r.ranged(node, {"segments", kGridSize}, 32),
+                    r.ranged(node, {"rings", {ValueRange::kIntegers, 2, 4096}}, 16));
       geometry = make_sphere(radius, segments, rings);
     } else if (type == "torus") {
-      const float radius = r.number(node, "radius", 1.0f, 0.0f, kHuge);
-      const float tube = r.number(node, "tube", 0.25f, 0.0f, kHuge);
-      const auto [segments, rings] = grid_size(r.integer(node, "segments", 48, 3, 4096),
-                                               r.integer(node, "rings", 24, 3, 4096));
+      const float radius = r.ranged(node, {"radius", kNonNegative}, 1.0f);
+      const float tube = r.ranged(node, {"tube", kNonNegative}, 0.25f);
+      const auto [segments, rings] = grid_size(r.ranged(node, {"segments", kGridSize}, 48),
+                                               r.ranged(node, {"rings", kGridSize}, 24));
       geometry = make_torus(radius, tube, segments, rings);
     } else {
       r.fail(*primitive, "unknown primitive \"" + type + "\" (plane, cube, sphere or torus)");

@@ -234,11 +234,36 @@ TEST_F(CliTest, SceneImageWidthZeroAndOverLimit) {
 }
 
 TEST_F(CliTest, SizeFlagZeroAndOverLimit) {
-  for (const char* size : {"0x10", "20000x10", "10x0", "10x20000"}) {
+  for (const auto& [size, side] : std::vector<std::pair<const char*, const char*>>{
+           {"0x10", "width"}, {"20000x10", "width"}, {"10x0", "height"}, {"10x20000", "height"}}) {
     SCOPED_TRACE(size);
-    RunResult r =
-        expect_input_error({"render", "demo", "-o", "out.png", "--size", size}, "error: ");
-    EXPECT_NE(r.err.find("size"), std::string::npos) << r.err;
+    expect_input_error({"render", "demo", "-o", "out.png", "--size", size},
+                       std::string("error: \"") + side + "\" must be an integer in 1..16384\n");
+  }
+}
+
+// Issue 15: an option out of range is one message, from a flag as from a scene file, where it
+// also names the file and line.
+TEST_F(CliTest, OutOfRangeFlagAndSceneKeySayTheSame) {
+  struct Case {
+    const char *flag, *key, *value, *expected;
+  };
+  for (const Case& c :
+       std::vector<Case>{{"--anisotropy", "anisotropy", "17", "an integer in 1..16"},
+                         {"--shadow-map-size", "shadow_map_size", "8", "an integer in 16..16384"},
+                         {"--threads", "threads", "2000", "an integer in 0..1024"},
+                         {"--exposure", "exposure", "-1", "finite and >= 0"},
+                         {"--msaa", "msaa", "3", "1, 2, 4 or 8"},
+                         {"--fov", "fov_y", "180", "in (0, 180)"}}) {
+    SCOPED_TRACE(c.key);
+    const std::string message = std::string("\"") + c.key + "\" must be " + c.expected + "\n";
+    expect_input_error({"render", "demo", "-o", "out.png", "--size", "8x8", c.flag, c.value},
+                       "error: " + message);
+    const std::string block = std::string(c.key) == "fov_y" ? "camera" : "render";
+    write("scene.json",
+          "{\n  \"" + block + "\": {\n    \"" + c.key + "\": " + c.value + "\n  }\n}\n");
+    expect_input_error({"render", "scene.json", "-o", "out.png"},
+                       "error: scene.json:3: " + message);
   }
 }
 

@@ -85,7 +85,8 @@ TEST(SceneFile, ErrorsNameFileAndLine) {
   error = load_error("both", "{\"objects\": [{\"primitive\": \"cube\", \"mesh\": \"a.obj\"}]}");
   EXPECT_NE(error.find("exactly one of"), std::string::npos) << error;
   error = load_error("zero_width", "{\"image\": {\"width\": 0}}");
-  EXPECT_NE(error.find("\"width\" must be an integer in [1, 16384]"), std::string::npos) << error;
+  EXPECT_NE(error.find("scene.json:1: \"width\" must be an integer in 1..16384"), std::string::npos)
+      << error;
   error = load_error("missing_mesh", "{\"objects\": [{\"mesh\": \"nowhere.obj\"}]}");
   EXPECT_NE(error.find("nowhere.obj: cannot open"), std::string::npos) << error;
 }

@@ -39,6 +39,7 @@
 #include "facet/facet.h"
 #include "facet/image_file.h"
 #include "reference_shaders.h"
+#include "scene/option_ranges.h"
 #include "scene/scene.h"
 #include "shading/shadow_map.h"
 
@@ -767,7 +768,8 @@ void add_flags(CLI::App& app, Flags& f) {
   app.add_option("--msaa", f.msaa, "MSAA samples per pixel: 1 or 4 (all llvmpipe offers)");
   app.add_option("--ssaa", f.ssaa, "supersampling: N×N samples per pixel, averaged on the CPU");
   app.add_option("--filter", f.filter, "texture filter: " + enum_name_list<TextureFilter>());
-  app.add_option("--anisotropy", f.anisotropy, "maximum anisotropy (1..16)");
+  app.add_option("--anisotropy", f.anisotropy,
+                 "maximum anisotropy (" + kAnisotropy.range.describe() + ")");
   app.add_option("--cull", f.cull, "face culling: " + enum_name_list<CullMode>());
   app.add_option("--shadows", f.shadows, "shadows: off or map (ray is facet's alone)");
   app.add_option("--shadow-map-size", f.shadow_map_size, "shadow map texels on a side");
@@ -794,7 +796,7 @@ Scene load_scene(const Flags& f) {
   if (f.size) {
     int w = 0, h = 0;
     char extra;
-    if (std::sscanf(f.size->c_str(), "%dx%d%c", &w, &h, &extra) != 2 || w < 1 || h < 1)
+    if (std::sscanf(f.size->c_str(), "%dx%d%c", &w, &h, &extra) != 2)
       throw InputError("--size expects WxH, not \"" + *f.size + "\"");
     o.width = w;
     o.height = h;
@@ -803,20 +805,17 @@ Scene load_scene(const Flags& f) {
   if (f.ssaa) o.ssaa = *f.ssaa;
   if (f.anisotropy) o.anisotropy = *f.anisotropy;
   if (f.exposure) o.exposure = *f.exposure;
+  if (f.shadow_map_size) o.shadow_map_size = *f.shadow_map_size;
   if (f.filter) o.filter = parse_enum<TextureFilter>(*f.filter, "--filter");
   if (f.cull) o.cull = parse_enum<CullMode>(*f.cull, "--cull");
   if (f.shadows) o.shadows = parse_enum<ShadowMode>(*f.shadows, "--shadows");
+  // facet's ranges, then llvmpipe's narrower ones.
+  validate_option_ranges(o, scene.data().limits);
   if (o.msaa != 1 && o.msaa != 4)
     throw InputError(fmt::format("msaa {}: llvmpipe offers only 1 or 4 samples per pixel", o.msaa));
-  if (o.ssaa < 1 || o.ssaa > 8) throw InputError("ssaa must be in 1..8");
-  if (int64_t(o.width) * o.ssaa > 16384 || int64_t(o.height) * o.ssaa > 16384)
-    throw InputError("the render target would be over 16384 pixels on a side");
-  if (o.anisotropy < 1 || o.anisotropy > 16) throw InputError("anisotropy must be in 1..16");
-  if (f.shadow_map_size) o.shadow_map_size = *f.shadow_map_size;
+  if (o.ssaa > 8) throw InputError("ssaa must be in 1..8");
   if (o.shadows == ShadowMode::kRay)
     throw InputError("shadows: ray is not drawn by the reference renderer (use map or off)");
-  if (o.shadow_map_size < 16 || o.shadow_map_size > 16384)
-    throw InputError("shadow map size must be in 16..16384");
   return scene;
 }
 
