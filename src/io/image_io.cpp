@@ -158,7 +158,9 @@ class RegularFile {
   }
 
   // When opened: a hint, the file may change.
-  uint64_t size() const { return size_; }
+  uint64_t size() const {
+    return size_;
+  }
 
   // Up to `n` bytes; fewer only at the end of the file.
   size_t read(uint8_t* out, size_t n) {
@@ -309,14 +311,26 @@ void write_file_atomically(const std::string& path, const std::vector<uint8_t>& 
   throw std::runtime_error(path + ": cannot write (" + std::strerror(saved_errno) + ")");
 }
 
-void check_texel_budget(const std::string& name, uint64_t width, uint64_t height,
-                        uint64_t max_texels) {
-  if (width * height > max_texels) {
+void check_image_size(const std::string& name, uint64_t width, uint64_t height, int channels,
+                      const Limits& limits, uint64_t max_texels) {
+  const std::string size = "image is " + std::to_string(width) + "x" + std::to_string(height);
+  if (width == 0 || height == 0) throw InputError(name, 0, size + " (a side is 0)");
+  const auto max_side = uint64_t(limits.max_texture_dimension);
+  if (width > max_side || height > max_side)
     throw LimitError(name, 0,
-                     "image is " + std::to_string(width) + "x" + std::to_string(height) +
-                         ": more pixels than the texture memory limit leaves room for (" +
+                     size + ", over the texture size limit of " + std::to_string(max_side));
+  // Every header gives each side in at most 32 bits, so the pixel count fits; the byte count
+  // might not, and is compared by division.
+  const uint64_t pixels = width * height;
+  if (pixels > limits.max_texture_bytes_total / uint64_t(channels))
+    throw LimitError(name, 0,
+                     size + " at " + std::to_string(channels) +
+                         " bytes a pixel, over the texture memory limit of " +
+                         std::to_string(limits.max_texture_bytes_total) + " bytes");
+  if (pixels > max_texels)
+    throw LimitError(name, 0,
+                     size + ": more pixels than the texture memory limit leaves room for (" +
                          std::to_string(max_texels) + ")");
-  }
 }
 
 Image8 load_image(const std::string& path, const Limits& limits, uint64_t max_texels) {

@@ -36,9 +36,12 @@ Image8 decode_png(const uint8_t* data, size_t size, const std::string& name, con
 Image8 decode_stb(const uint8_t* data, size_t size, const std::string& name, const Limits& limits,
                   uint64_t max_texels = UINT64_MAX);
 
-// Throws LimitError when a width × height image is over `max_texels` (the decoders' shared check).
-void check_texel_budget(const std::string& name, uint64_t width, uint64_t height,
-                        uint64_t max_texels);
+// The decoders' one check of an image's size, from its header, with one message for each
+// failure: InputError for a side of 0; LimitError for a side over limits.max_texture_dimension,
+// more than limits.max_texture_bytes_total bytes decoded (`channels` per pixel), or more than
+// `max_texels` pixels.
+void check_image_size(const std::string& name, uint64_t width, uint64_t height, int channels,
+                      const Limits& limits, uint64_t max_texels);
 
 // Writes an 8-bit PNG (1..4 channels) with libspng through a temporary file and rename.
 // Throws std::runtime_error on I/O failure (the temporary is removed).

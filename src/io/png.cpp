@@ -86,29 +86,14 @@ Image8 decode_png(const uint8_t* data, size_t size, const std::string& name, con
   err = spng_get_ihdr(ctx.get(), &ihdr);
   if (err == SPNG_EUSER_WIDTH || err == SPNG_EUSER_HEIGHT) {
     // spng fills in no header when it refuses one: the size is read from IHDR itself, which
-    // spng has found where PNG puts it (bytes 16..23).
+    // spng has found where PNG puts it (bytes 16..23). It is over the size limit, so this throws.
     auto be32 = [&](size_t at) {
       return (uint32_t{data[at]} << 24) | (uint32_t{data[at + 1]} << 16) |
              (uint32_t{data[at + 2]} << 8) | data[at + 3];
     };
-    throw LimitError(name, 0,
-                     "PNG is " + std::to_string(be32(16)) + "x" + std::to_string(be32(20)) +
-                         ", over the texture limit of " +
-                         std::to_string(limits.max_texture_dimension));
+    check_image_size(name, be32(16), be32(20), 1, limits, max_texels);
   }
   if (err) fail("cannot read the header", err);
-  if (ihdr.width == 0 || ihdr.height == 0) {
-    throw InputError(name, 0,
-                     "PNG is " + std::to_string(ihdr.width) + "x" + std::to_string(ihdr.height) +
-                         " (a side is 0)");
-  }
-  if (ihdr.width > static_cast<uint32_t>(limits.max_texture_dimension) ||
-      ihdr.height > static_cast<uint32_t>(limits.max_texture_dimension)) {
-    throw LimitError(name, 0,
-                     "PNG is " + std::to_string(ihdr.width) + "x" + std::to_string(ihdr.height) +
-                         ", outside 1.." + std::to_string(limits.max_texture_dimension));
-  }
-  check_texel_budget(name, ihdr.width, ihdr.height, max_texels);
 
   // Keep grey, grey+alpha, RGB and RGBA as they are where the file is 8-bit (SPNG_FMT_PNG is then
   // exactly that layout); low-bit grey is widened with G8; anything else (palette, tRNS, 16-bit)
@@ -134,15 +119,12 @@ Image8 decode_png(const uint8_t* data, size_t size, const std::string& name, con
     channels = 3;
   }
 
+  // Every format above is 8 bits a channel, so this is the size spng gives below.
+  check_image_size(name, ihdr.width, ihdr.height, channels, limits, max_texels);
+
   size_t out_len = 0;
   err = spng_decoded_image_size(ctx.get(), fmt, &out_len);
   if (err) fail("cannot size the image", err);
-  if (out_len > limits.max_texture_bytes_total) {
-    throw LimitError(name, 0,
-                     "PNG decodes to " + std::to_string(out_len) +
-                         " bytes, over the texture memory limit of " +
-                         std::to_string(limits.max_texture_bytes_total));
-  }
   const uint64_t row_bits = uint64_t{ihdr.width} * png_samples(ihdr.color_type) * ihdr.bit_depth;
   const uint64_t filtered_bytes = uint64_t{ihdr.height} * (1 + (row_bits + 7) / 8);
   if (filtered_bytes > kMaxDeflateRatio * size + 1024) {

@@ -158,26 +158,9 @@ Image8 decode_tga(const uint8_t* data, size_t size, const std::string& name, con
       break;
   }
 
-  if (h.width == 0 || h.height == 0) {
-    throw InputError(name, 0,
-                     "TGA has size " + std::to_string(h.width) + "x" + std::to_string(h.height) +
-                         " (a side is 0)");
-  }
-  if (h.width > limits.max_texture_dimension || h.height > limits.max_texture_dimension) {
-    throw LimitError(name, 0,
-                     "TGA is " + std::to_string(h.width) + "x" + std::to_string(h.height) +
-                         ", over the texture limit of " +
-                         std::to_string(limits.max_texture_dimension));
-  }
+  check_image_size(name, h.width, h.height, out_channels, limits, max_texels);
   const uint64_t pixel_count = uint64_t{h.width} * h.height;
   const uint64_t out_bytes = pixel_count * out_channels;
-  if (out_bytes > limits.max_texture_bytes_total) {
-    throw LimitError(name, 0,
-                     "TGA decodes to " + std::to_string(out_bytes) +
-                         " bytes, over the texture memory limit of " +
-                         std::to_string(limits.max_texture_bytes_total));
-  }
-  check_texel_budget(name, h.width, h.height, max_texels);
 
   // Skip the image ID, then read the colour map (present, and skipped, even for types 2/3).
   size_t pos = kHeaderBytes + h.id_length;

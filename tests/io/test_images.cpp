@@ -632,9 +632,9 @@ class PngCorruption : public ::testing::Test {
  protected:
   void SetUp() override {
     // One folder per test: CTest runs these in parallel processes.
-    const std::string dir = test::scratch_dir(
-        std::string("PngCorruption_") +
-        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    const std::string dir =
+        test::scratch_dir(std::string("PngCorruption_") +
+                          ::testing::UnitTest::GetInstance()->current_test_info()->name());
     write_png(dir + "/good.png", test_pattern(8, 8, 3));
     png_ = read_all(dir + "/good.png");
     ASSERT_NO_THROW(decode(png_));
@@ -823,8 +823,8 @@ TEST(Stb, OversizedHuffmanTableIsRefusedBeforeStbSeesIt) {
                      "cut.jpg", "cut inside the DHT");
 }
 
-TEST(Stb, Bmp24BitBottomUpWithRowPadding) {
-  // 2x2, 24-bit BGR, rows bottom first, each row padded to 4 bytes.
+// 2x2, 24-bit BGR, rows bottom first, each row padded to 4 bytes.
+Bytes bmp_2x2() {
   Bytes bmp = {'B', 'M'};
   const uint32_t data_offset = 14 + 40;
   const Bytes rows = {/* bottom */ 1, 2, 3, 4,  5,  6,  0, 0,
@@ -839,10 +839,52 @@ TEST(Stb, Bmp24BitBottomUpWithRowPadding) {
   put_u16(bmp, 24);                                // bits per pixel
   for (int i = 0; i < 6; ++i) put_u32_le(bmp, 0);  // BI_RGB, sizes, resolution, palette
   bmp.insert(bmp.end(), rows.begin(), rows.end());
+  return bmp;
+}
+
+TEST(Stb, Bmp24BitBottomUpWithRowPadding) {
   const std::string dir = test::scratch_dir("Stb_Bmp");
-  write_file_atomically(dir + "/tiny.bmp", bmp);
+  write_file_atomically(dir + "/tiny.bmp", bmp_2x2());
   expect_image(load_image(dir + "/tiny.bmp", Limits{}), 2, 2, 3,
                {9, 8, 7, 12, 11, 10, 3, 2, 1, 6, 5, 4});
+}
+
+// Issue 15: the decoders share one size check, so a 2x2 RGB image over each texture limit has
+// the same message as a TGA, a PNG and a BMP (stb).
+TEST(ImageSize, EveryDecoderGivesTheSameMessage) {
+  TgaSpec tga;
+  tga.width = 2;
+  tga.height = 2;
+  const std::vector<std::pair<std::string, Bytes>> files = {
+      {"t.tga", make_tga(tga, Bytes(12, 0))},
+      {"t.png", make_png(2, 2, 8, 2, Bytes(14, 0))},
+      {"t.bmp", bmp_2x2()}};
+  Limits small_side;
+  small_side.max_texture_dimension = 1;
+  Limits small_memory;
+  small_memory.max_texture_bytes_total = 11;
+  const std::string dir = test::scratch_dir("ImageSize_SameMessage");
+  for (const auto& [name, bytes] : files) {
+    const std::string path = dir + "/" + name;
+    write_file_atomically(path, bytes);
+    auto limit_error = [&](const Limits& limits, uint64_t max_texels) -> std::string {
+      try {
+        load_image(path, limits, max_texels);
+      } catch (const LimitError& e) {
+        return e.what();
+      }
+      return "(no LimitError)";
+    };
+    EXPECT_EQ(limit_error(small_side, UINT64_MAX),
+              path + ": image is 2x2, over the texture size limit of 1");
+    EXPECT_EQ(
+        limit_error(small_memory, UINT64_MAX),
+        path + ": image is 2x2 at 3 bytes a pixel, over the texture memory limit of 11 bytes");
+    EXPECT_EQ(
+        limit_error(Limits{}, 3),
+        path + ": image is 2x2: more pixels than the texture memory limit leaves room for (3)");
+    EXPECT_NO_THROW(load_image(path, Limits{}, 4));
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
