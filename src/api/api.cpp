@@ -1,6 +1,7 @@
 // The public API of include/facet/facet.h, over the scene and pipeline layers.
 #include <filesystem>
 
+#include "core/vec3_conversion.h"
 #include "facet/facet.h"
 #include "pipeline/depth_span.h"
 #include "pipeline/frame.h"
@@ -51,8 +52,8 @@ SceneInfo Scene::info() const {
     info.textures.push_back({texture.path, texture.width(), texture.height()});
   glm::vec3 lo, hi;
   data_->world_bounds(lo, hi);
-  info.bounds_min = {lo.x, lo.y, lo.z};
-  info.bounds_max = {hi.x, hi.y, hi.z};
+  info.bounds_min = to_vec3_array(lo);
+  info.bounds_max = to_vec3_array(hi);
   info.warnings = data_->warnings;
   return info;
 }

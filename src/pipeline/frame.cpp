@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "core/float_mode.h"
+#include "core/vec3_conversion.h"
 #include "parallel/parallel_for.h"
 #include "scene/option_ranges.h"
 
@@ -21,10 +22,6 @@ using Clock = std::chrono::steady_clock;
 
 double elapsed_ms(Clock::time_point since) {
   return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
-}
-
-glm::vec3 to_vec3(const Vec3& v) {
-  return {v[0], v[1], v[2]};
 }
 
 // Tiles in the order the workers take them: the drawn tiles fullest bin first, so that no long
@@ -116,8 +113,9 @@ FrameView camera_view(const Camera& camera, const RenderOptions& options) {
   view.height = options.height * options.ssaa;
   view.samples = options.msaa;
   view.cull = options.cull;
-  view.eye = to_vec3(camera.position);
-  glm::mat4 view_matrix = glm::lookAt(view.eye, to_vec3(camera.look_at), to_vec3(camera.up));
+  view.eye = to_glm_vec3(camera.position);
+  glm::mat4 view_matrix =
+      glm::lookAt(view.eye, to_glm_vec3(camera.look_at), to_glm_vec3(camera.up));
   glm::mat4 projection = glm::perspective(glm::radians(camera.fov_y_degrees),
                                           float(options.width) / float(options.height),
                                           camera.near_plane, camera.far_plane);
@@ -190,7 +188,7 @@ FrameStats FrameRenderer::render(const SceneData& scene, const Camera& camera,
   const ShadingData shading =
       make_shading_data(scene, vertices_, sources_, attributes_, texture_views_, view,
                         options.filter, options.anisotropy);
-  const ShadeInputs inputs{shading, &triangles_, to_vec3(options.background), shadow_source};
+  const ShadeInputs inputs{shading, &triangles_, to_glm_vec3(options.background), shadow_source};
   prepare_framebuffer(options.width, options.height, options.keep_linear, out);
   const int ssaa = options.ssaa;
   // A tile is rasterized, shaded and resolved by one worker, in that worker's own tile of

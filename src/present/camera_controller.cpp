@@ -10,19 +10,14 @@
 #include <glm/trigonometric.hpp>
 #include <glm/vec3.hpp>
 
+#include "core/vec3_conversion.h"
+
 namespace facet {
 namespace {
 
 // A tenth of the scene's diagonal per second: the demo's 40 m floor takes ten seconds to cross,
 // a single model at its framing distance about two.
 constexpr float kMoveFractionPerSecond = 0.1f;
-
-glm::vec3 to_glm(const Vec3& v) {
-  return {v[0], v[1], v[2]};
-}
-Vec3 to_vec3(const glm::vec3& v) {
-  return {v.x, v.y, v.z};
-}
 
 // Any unit vector perpendicular to `v` (unit).
 glm::vec3 perpendicular(const glm::vec3& v) {
@@ -64,9 +59,9 @@ bool CameraController::update(const InputState& input, double seconds, Camera& c
   const float fast = input.is_held(Key::kShift) ? kFastFactor : 1.0f;
   const float dt = float(seconds);
   const float limit = glm::radians(kMaxElevationDegrees);
-  glm::vec3 up = to_glm(camera.up);
+  glm::vec3 up = to_glm_vec3(camera.up);
   up = glm::length(up) > 0 ? glm::normalize(up) : glm::vec3(0, 1, 0);
-  glm::vec3 eye = to_glm(camera.position), target = to_glm(camera.look_at);
+  glm::vec3 eye = to_glm_vec3(camera.position), target = to_glm_vec3(camera.look_at);
   const float min_distance = 1e-3f * scene_size_;
   float distance = std::max(glm::length(target - eye), min_distance);
   glm::vec3 view = glm::length(target - eye) > 0 ? glm::normalize(target - eye) : -up;
@@ -96,8 +91,8 @@ bool CameraController::update(const InputState& input, double seconds, Camera& c
     distance = std::max(distance * std::pow(kDollyPerNotch, input.wheel * fast), min_distance);
     eye = target - view * distance;
   }
-  camera.position = to_vec3(eye);
-  camera.look_at = to_vec3(target);
+  camera.position = to_vec3_array(eye);
+  camera.look_at = to_vec3_array(target);
   return true;
 }
 

@@ -7,6 +7,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <set>
 
+#include "core/vec3_conversion.h"
 #include "io/image_io.h"
 #include "scene/json_reader.h"
 #include "scene/option_ranges.h"
@@ -137,11 +138,9 @@ constexpr ValueRange kGridSize{ValueRange::kIntegers, 3, 4096};
 
 void read_camera(const SceneFileReader& r, const JsonNode& node, Camera& camera) {
   r.expect_keys(node, "\"camera\"", {"position", "look_at", "up", "fov_y", "near", "far"});
-  auto to_array = [](glm::vec3 v) { return Vec3{v.x, v.y, v.z}; };
-  auto from_array = [](Vec3 v) { return glm::vec3(v[0], v[1], v[2]); };
-  camera.position = to_array(r.vec3(node, "position", from_array(camera.position)));
-  camera.look_at = to_array(r.vec3(node, "look_at", from_array(camera.look_at)));
-  camera.up = to_array(r.vec3(node, "up", from_array(camera.up)));
+  camera.position = to_vec3_array(r.vec3(node, "position", to_glm_vec3(camera.position)));
+  camera.look_at = to_vec3_array(r.vec3(node, "look_at", to_glm_vec3(camera.look_at)));
+  camera.up = to_vec3_array(r.vec3(node, "up", to_glm_vec3(camera.up)));
   camera.fov_y_degrees = r.ranged(node, kFovY, camera.fov_y_degrees);
   camera.near_plane = r.ranged(node, kNearPlane, camera.near_plane);
   camera.far_plane = r.ranged(node, kFarPlane, camera.far_plane);
@@ -154,8 +153,7 @@ void read_image(const SceneFileReader& r, const JsonNode& node, RenderOptions& o
   r.expect_keys(node, "\"image\"", {"width", "height", "background"});
   options.width = r.ranged(node, image_width_range(limits), options.width);
   options.height = r.ranged(node, image_height_range(limits), options.height);
-  glm::vec3 background = r.vec3(node, "background", glm::vec3(0.0f));
-  options.background = {background.x, background.y, background.z};
+  options.background = to_vec3_array(r.vec3(node, "background", glm::vec3(0.0f)));
 }
 
 void read_render(const SceneFileReader& r, const JsonNode& node, RenderOptions& options,
@@ -423,8 +421,8 @@ void frame_scene(SceneData& scene) {
   float distance = radius / std::sin(half_fov_min) * 1.05f;
   glm::vec3 view_direction = glm::normalize(glm::vec3(0.0f, 0.35f, 1.0f));
   glm::vec3 eye = centre + view_direction * distance;
-  scene.camera.position = {eye.x, eye.y, eye.z};
-  scene.camera.look_at = {centre.x, centre.y, centre.z};
+  scene.camera.position = to_vec3_array(eye);
+  scene.camera.look_at = to_vec3_array(centre);
   scene.camera.up = {0, 1, 0};
   scene.camera.near_plane = std::max(distance - radius * 1.5f, distance * 0.01f);
   scene.camera.far_plane = distance + radius * 1.5f;

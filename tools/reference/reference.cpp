@@ -36,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "core/vec3_conversion.h"
 #include "facet/facet.h"
 #include "facet/image_file.h"
 #include "reference_shaders.h"
@@ -658,9 +659,8 @@ class GlScene {
   // aspect W/H, multiplied on the CPU so both renderers start from the same float matrix.
   void set_frame_uniforms() {
     const Camera& c = scene_.camera;
-    const glm::vec3 eye(c.position[0], c.position[1], c.position[2]);
-    glm::mat4 view = glm::lookAt(eye, glm::vec3(c.look_at[0], c.look_at[1], c.look_at[2]),
-                                 glm::vec3(c.up[0], c.up[1], c.up[2]));
+    const glm::vec3 eye = to_glm_vec3(c.position);
+    glm::mat4 view = glm::lookAt(eye, to_glm_vec3(c.look_at), to_glm_vec3(c.up));
     glm::mat4 projection =
         glm::perspective(glm::radians(c.fov_y_degrees),
                          float(options_.width) / float(options_.height), c.near_plane, c.far_plane);
