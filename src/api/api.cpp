@@ -2,10 +2,12 @@
 #include <filesystem>
 
 #include "api/scene_access.h"
+#include "core/vec3_conversion.h"
 #include "cuda/cuda_renderer.h"
 #include "facet/facet.h"
-#include "pipeline/simd_targets.h"
 #include "pipeline/frame.h"
+#include "pipeline/simd_targets.h"
+#include "scene/option_ranges.h"
 #include "scene/scene_loader.h"
 
 namespace facet {
@@ -55,8 +57,8 @@ SceneInfo Scene::info() const {
     info.textures.push_back({texture.path, texture.width(), texture.height()});
   glm::vec3 lo, hi;
   data_->world_bounds(lo, hi);
-  info.bounds_min = {lo.x, lo.y, lo.z};
-  info.bounds_max = {hi.x, hi.y, hi.z};
+  info.bounds_min = to_vec3_array(lo);
+  info.bounds_max = to_vec3_array(hi);
   info.warnings = data_->warnings;
   return info;
 }

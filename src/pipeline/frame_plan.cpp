@@ -5,21 +5,51 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <thread>
 
-#include "pipeline/frame.h"
+#include "core/vec3_conversion.h"
+#include "scene/option_ranges.h"
+#include "shading/ray_shadows.h"
 
 namespace facet {
 namespace {
-
-glm::vec3 to_vec3(const Vec3& v) {
-  return {v[0], v[1], v[2]};
-}
 
 int worker_count(int requested) {
   if (requested > 0) return requested;
   return std::max(1, int(std::thread::hardware_concurrency()));
 }
 
+// The frame's working memory, estimated before any of it is allocated: per output pixel the
+// Framebuffer (RGBA8, depth, linear) and the largest encoded copy an output file makes (linear
+// .npy, 16 bytes); per sample a depth and per supersampled pixel a linear colour when ssaa does
+// not divide the tile (the whole-grid resolve; otherwise each worker has one tile of them); and
+// per shadow-map face its depth texels, in whole tiles.
+uint64_t frame_bytes(const RenderOptions& o, const SceneData* scene) {
+  const uint64_t pixels = uint64_t(o.width) * uint64_t(o.height);
+  const uint64_t grid = pixels * uint64_t(o.ssaa) * uint64_t(o.ssaa);
+  uint64_t bytes = pixels * (4 + sizeof(float) + 3 * sizeof(float) + 16);
+  if (kTileSize % o.ssaa != 0)
+    bytes += grid * (uint64_t(o.msaa) * sizeof(float) + sizeof(glm::vec3));
+  if (scene && o.shadows == ShadowMode::kMap) {
+    const uint64_t tiles = uint64_t(o.shadow_map_size + kShadowTile - 1) / kShadowTile;
+    const uint64_t face = (tiles * tiles + 1) * kShadowTile * kShadowTile * sizeof(float);
+    for (const Light& light : scene->lights)
+      bytes += face * (light.type == LightType::kPoint ? 6 : 1);
+  }
+  return bytes;
+}
+
 }  // namespace
+
+void validate_options(const RenderOptions& o, const Limits& limits, const SceneData* scene) {
+  validate_option_ranges(o, limits);
+  // (The CUDA backend traces its own BVH, shading/bvh.h.)
+  if (o.shadows == ShadowMode::kRay && !kRayShadowsAvailable && o.backend == Backend::kCpu)
+    throw InputError("ray shadows need Embree, which this build lacks");
+  // Sizes are in range here, so the estimate cannot overflow.
+  if (const uint64_t bytes = frame_bytes(o, scene); bytes > limits.max_frame_bytes)
+    throw LimitError("the frame needs about " + std::to_string(bytes >> 20) +
+                     " MiB (image, samples and shadow maps), over the memory limit of " +
+                     std::to_string(limits.max_frame_bytes >> 20) + " MiB (--max-memory)");
+}
 
 FrameView camera_view(const Camera& camera, const RenderOptions& options) {
   FrameView view;
@@ -27,8 +57,9 @@ FrameView camera_view(const Camera& camera, const RenderOptions& options) {
   view.height = options.height * options.ssaa;
   view.samples = options.msaa;
   view.cull = options.cull;
-  view.eye = to_vec3(camera.position);
-  glm::mat4 view_matrix = glm::lookAt(view.eye, to_vec3(camera.look_at), to_vec3(camera.up));
+  view.eye = to_glm_vec3(camera.position);
+  glm::mat4 view_matrix =
+      glm::lookAt(view.eye, to_glm_vec3(camera.look_at), to_glm_vec3(camera.up));
   glm::mat4 projection = glm::perspective(glm::radians(camera.fov_y_degrees),
                                           float(options.width) / float(options.height),
                                           camera.near_plane, camera.far_plane);
@@ -43,7 +74,7 @@ FrameStats FrameBackend::render(const SceneData& scene, const Camera& camera,
   FramePlan& plan = plan_;
   plan.options = options;
   plan.view = camera_view(camera, options);
-  plan.background = to_vec3(options.background);
+  plan.background = to_glm_vec3(options.background);
   plan.threads = worker_count(options.threads);
   plan.shadows = scene.lights.empty() ? ShadowMode::kOff : options.shadows;
   plan.draw_shadow_maps = false;

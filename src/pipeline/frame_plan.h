@@ -44,6 +44,12 @@ class FrameBackend {
   ShadowMapKey frame_key_;  // this frame's, compared with it (kept: no allocation per frame)
 };
 
+// Checks the options against SPEC's ranges (scene/option_ranges.h) and this build's abilities
+// (throws InputError), and the frame's estimated memory against limits.max_frame_bytes
+// (LimitError), shadow maps included when the scene is given.
+void validate_options(const RenderOptions& options, const Limits& limits,
+                      const SceneData* scene = nullptr);
+
 // The view of the image pass: the sample grid (image × ssaa), msaa, cull mode and matrices.
 FrameView camera_view(const Camera& camera, const RenderOptions& options);
 

@@ -36,10 +36,12 @@
 #include <string>
 #include <vector>
 
+#include "core/vec3_conversion.h"
 #include "facet/facet.h"
 #include "facet/image_file.h"
 #include "api/scene_access.h"
 #include "reference_shaders.h"
+#include "scene/option_ranges.h"
 #include "scene/scene.h"
 #include "shading/shadow_map.h"
 
@@ -658,9 +660,8 @@ class GlScene {
   // aspect W/H, multiplied on the CPU so both renderers start from the same float matrix.
   void set_frame_uniforms() {
     const Camera& c = scene_.camera;
-    const glm::vec3 eye(c.position[0], c.position[1], c.position[2]);
-    glm::mat4 view = glm::lookAt(eye, glm::vec3(c.look_at[0], c.look_at[1], c.look_at[2]),
-                                 glm::vec3(c.up[0], c.up[1], c.up[2]));
+    const glm::vec3 eye = to_glm_vec3(c.position);
+    glm::mat4 view = glm::lookAt(eye, to_glm_vec3(c.look_at), to_glm_vec3(c.up));
     glm::mat4 projection =
         glm::perspective(glm::radians(c.fov_y_degrees),
                          float(options_.width) / float(options_.height), c.near_plane, c.far_plane);
@@ -767,9 +768,10 @@ void add_flags(CLI::App& app, Flags& f) {
   app.add_option("--size", f.size, "image size WxH");
   app.add_option("--msaa", f.msaa, "MSAA samples per pixel: 1 or 4 (all llvmpipe offers)");
   app.add_option("--ssaa", f.ssaa, "supersampling: N×N samples per pixel, averaged on the CPU");
-  app.add_option("--filter", f.filter, "texture filter: nearest, bilinear, trilinear, anisotropic");
-  app.add_option("--anisotropy", f.anisotropy, "maximum anisotropy (1..16)");
-  app.add_option("--cull", f.cull, "face culling: back, front, none");
+  app.add_option("--filter", f.filter, "texture filter: " + enum_name_list<TextureFilter>());
+  app.add_option("--anisotropy", f.anisotropy,
+                 "maximum anisotropy (" + kAnisotropy.range.describe() + ")");
+  app.add_option("--cull", f.cull, "face culling: " + enum_name_list<CullMode>());
   app.add_option("--shadows", f.shadows, "shadows: off or map (ray is facet's alone)");
   app.add_option("--shadow-map-size", f.shadow_map_size, "shadow map texels on a side");
   app.add_option("--edge-attributes", f.edge_attributes,
@@ -795,7 +797,7 @@ Scene load_scene(const Flags& f) {
   if (f.size) {
     int w = 0, h = 0;
     char extra;
-    if (std::sscanf(f.size->c_str(), "%dx%d%c", &w, &h, &extra) != 2 || w < 1 || h < 1)
+    if (std::sscanf(f.size->c_str(), "%dx%d%c", &w, &h, &extra) != 2)
       throw InputError("--size expects WxH, not \"" + *f.size + "\"");
     o.width = w;
     o.height = h;
@@ -804,33 +806,17 @@ Scene load_scene(const Flags& f) {
   if (f.ssaa) o.ssaa = *f.ssaa;
   if (f.anisotropy) o.anisotropy = *f.anisotropy;
   if (f.exposure) o.exposure = *f.exposure;
-  if (f.filter)
-    o.filter = parse_choice<TextureFilter>(*f.filter, "--filter",
-                                           {{"nearest", TextureFilter::kNearest},
-                                            {"bilinear", TextureFilter::kBilinear},
-                                            {"trilinear", TextureFilter::kTrilinear},
-                                            {"anisotropic", TextureFilter::kAnisotropic}});
-  if (f.cull)
-    o.cull = parse_choice<CullMode>(
-        *f.cull, "--cull",
-        {{"back", CullMode::kBack}, {"front", CullMode::kFront}, {"none", CullMode::kNone}});
-
-  if (f.shadows)
-    o.shadows = parse_choice<ShadowMode>(
-        *f.shadows, "--shadows",
-        {{"off", ShadowMode::kOff}, {"map", ShadowMode::kMap}, {"ray", ShadowMode::kRay}});
-
+  if (f.shadow_map_size) o.shadow_map_size = *f.shadow_map_size;
+  if (f.filter) o.filter = parse_enum<TextureFilter>(*f.filter, "--filter");
+  if (f.cull) o.cull = parse_enum<CullMode>(*f.cull, "--cull");
+  if (f.shadows) o.shadows = parse_enum<ShadowMode>(*f.shadows, "--shadows");
+  // facet's ranges, then llvmpipe's narrower ones.
+  validate_option_ranges(o, SceneAccess::data(scene).limits);
   if (o.msaa != 1 && o.msaa != 4)
     throw InputError(fmt::format("msaa {}: llvmpipe offers only 1 or 4 samples per pixel", o.msaa));
-  if (o.ssaa < 1 || o.ssaa > 8) throw InputError("ssaa must be in 1..8");
-  if (int64_t(o.width) * o.ssaa > 16384 || int64_t(o.height) * o.ssaa > 16384)
-    throw InputError("the render target would be over 16384 pixels on a side");
-  if (o.anisotropy < 1 || o.anisotropy > 16) throw InputError("anisotropy must be in 1..16");
-  if (f.shadow_map_size) o.shadow_map_size = *f.shadow_map_size;
+  if (o.ssaa > 8) throw InputError("ssaa must be in 1..8");
   if (o.shadows == ShadowMode::kRay)
     throw InputError("shadows: ray is not drawn by the reference renderer (use map or off)");
-  if (o.shadow_map_size < 16 || o.shadow_map_size > 16384)
-    throw InputError("shadow map size must be in 16..16384");
   return scene;
 }
 
@@ -937,13 +923,12 @@ int run_bench(const Flags& f, int frames, int warmup, bool cache_shadows) {
   }
   check_gl("the benchmark frames");
   const char* threads = std::getenv("LP_NUM_THREADS");
-  const char* filters[] = {"nearest", "bilinear", "trilinear", "anisotropic"};
   // The features timed, so that a comparison can show both sides drew the same work.
   fmt::print(
       "{{\"frames\":{},\"width\":{},\"height\":{},\"triangles\":{},\"msaa\":{},\"ssaa\":{},"
       "\"filter\":\"{}\",\"shadow_map_faces\":{},\"shadow_map_size\":{},\"lp_num_threads\":{},"
       "\"renderer\":{},\"mesa\":{},\"median_ms\":{:.3f},\"min_ms\":{:.3f}}}\n",
-      frames, o.width, o.height, scene.info().triangles, o.msaa, o.ssaa, filters[int(o.filter)],
+      frames, o.width, o.height, scene.info().triangles, o.msaa, o.ssaa, enum_name(o.filter),
       gl.shadow_face_count(), o.shadows == ShadowMode::kMap ? o.shadow_map_size : 0,
       threads ? json_string(threads) : "null", json_string(context.renderer()),
       json_string(context.mesa_version()), median(times),
