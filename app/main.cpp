@@ -179,11 +179,10 @@ double median(std::vector<double> values) {
   return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
-int run_bench(const RenderFlags& f, int frames, int warmup, bool seed_method) {
+int run_bench(const RenderFlags& f, int frames, int warmup) {
   if (frames < 1) throw facet::InputError("--frames must be at least 1");
   if (warmup < 0) throw facet::InputError("--warmup must be 0 or more");
   facet::Scene scene = load_scene(f);
-  scene.options().seed_method = seed_method;
   facet::Renderer renderer;
   facet::Framebuffer frame;
   for (int i = 0; i < warmup; ++i) renderer.render(scene, frame);
@@ -301,9 +300,6 @@ int main(int argc, char** argv) {
   add_render_flags(*bench, bench_flags);
   bench->add_option("--frames", frames, "frames to time")->capture_default_str();
   bench->add_option("--warmup", warmup, "frames rendered before timing")->capture_default_str();
-  bool seed_method = false;
-  bench->add_flag("--seed-method", seed_method,
-                  "baseline: test every pixel against every triangle, as the seed renderer did");
 
   CLI::App* info = app.add_subcommand("info", "describe INPUT: counts, textures, bounds, warnings");
   add_render_flags(*info, info_flags);
@@ -329,7 +325,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (render->parsed()) return run_render(render_flags, output, depth, linear, stats);
-    if (bench->parsed()) return run_bench(bench_flags, frames, warmup, seed_method);
+    if (bench->parsed()) return run_bench(bench_flags, frames, warmup);
     if (view_app->parsed()) return run_view(view_flags, view);
     if (info->parsed()) return run_info(info_flags);
     fmt::print(stderr, "{}", app.help());

@@ -117,9 +117,6 @@ struct RenderOptions {
   Backend backend = Backend::kCpu;
   float exposure = 1;
   bool keep_linear = false;  // also fill Framebuffer::linear (costs 12 bytes per pixel per frame)
-  // Benchmarks only: rasterize the way the seed renderer did, testing every pixel against every
-  // triangle (no bounding boxes, no tiles' bins), to measure what facet's pipeline saves.
-  bool seed_method = false;
 };
 
 // Input limits of SPEC §2; a file over any of them is a LimitError, found before the large

@@ -685,7 +685,6 @@ CudaRenderer::~CudaRenderer() = default;
 FrameStats CudaRenderer::draw(const SceneData& s, const FramePlan& plan, Framebuffer& out) {
   using Clock = std::chrono::steady_clock;
   const RenderOptions& options = plan.options;
-  if (options.seed_method) throw InputError("the seed method is a CPU benchmark only");
   Impl& d = *impl_;
   FrameStats stats = plan.stats;
   const Clock::time_point frame_start = Clock::now();

@@ -60,6 +60,8 @@ void copy_tile_to_grid(const TileSamples& tile, const glm::vec3* linear, Visibil
 }  // namespace
 
 FrameStats FrameRenderer::draw(const SceneData& scene, const FramePlan& plan, Framebuffer& out) {
+  if (method_ == RasterMethod::kEveryTriangle && (plan.options.msaa != 1 || plan.options.ssaa != 1))
+    throw InputError("the seed method has one sample per pixel");
   const DenormalsAreZero denormals_are_zero;  // for this thread; the pool's are set for good
   const Clock::time_point frame_start = Clock::now();
   FrameStats stats = plan.stats;
@@ -178,12 +180,12 @@ void FrameRenderer::draw_tiles(const FramePlan& plan, const ShadowSource& shadow
     Clock::time_point since = Clock::now();
     // Binning is conservative, so a tile with an empty bin holds only background. The seed
     // method, the baseline that knows no bins, tests every pixel of every tile all the same.
-    if (bins.triangles[tile].empty() && resolve_in_tile && !options.seed_method) {
+    if (bins.triangles[tile].empty() && resolve_in_tile && method_ == RasterMethod::kBinned) {
       fill_background(background, rect, out);
       add_since(scratch.resolve_ns, since);
       return;
     }
-    if (options.seed_method)
+    if (method_ == RasterMethod::kEveryTriangle)
       run_raster_tile_every_triangle(triangles, image_.setup_chunks.ranges, view.width, view.height,
                                      samples);
     else

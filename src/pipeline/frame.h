@@ -8,6 +8,13 @@ namespace facet {
 
 // The CPU backend.
 class FrameRenderer : public FrameBackend {
+ public:
+  // kEveryTriangle: the seed renderer's method, for bench/seed_method.cpp only — every pixel of
+  // every tile tested against every triangle of the frame at its centre (no bounding boxes, no
+  // bins), one sample per pixel, to measure what facet's pipeline saves.
+  enum class RasterMethod { kBinned, kEveryTriangle };
+  explicit FrameRenderer(RasterMethod method = RasterMethod::kBinned) : method_(method) {}
+
  protected:
   FrameStats draw(const SceneData& scene, const FramePlan& plan, Framebuffer& out) override;
 
@@ -38,6 +45,7 @@ class FrameRenderer : public FrameBackend {
   ShadowWork shadow_work_;
   ShadowMapSet shadow_maps_;
   RayShadows ray_shadows_;
+  RasterMethod method_;
 };
 
 }  // namespace facet

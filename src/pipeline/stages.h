@@ -122,7 +122,7 @@ ShadingData make_shading_data(const SceneData& scene, const VertexBuffer& vertic
 // centre is ≥ 0.5.
 void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleSetup>& triangles,
                      const ShadingData& alpha, int width, int height, const TileSamples& out);
-// raster.cpp: the seed renderer's method, for `facet bench --seed-method` only: every pixel of
+// raster.cpp: the seed renderer's method, for bench/seed_method.cpp only: every pixel of
 // the tile tested against every triangle of the frame (every piece in `ranges`), at the pixel
 // centre, one sample.
 void run_raster_tile_every_triangle(const std::vector<TriangleSetup>& triangles,

@@ -101,8 +101,6 @@ void validate_option_ranges(const RenderOptions& o, const Limits& limits) {
     throw InputError("the supersampled image would be over " +
                      std::to_string(limits.max_output_dimension) + " pixels on a side");
   check(kAnisotropy, o.anisotropy);
-  if (o.seed_method && (o.msaa != 1 || o.ssaa != 1))
-    throw InputError("the seed method has one sample per pixel");
   check(kThreads, o.threads);
   check(kShadowMapSize, o.shadow_map_size);
   check(kExposure, o.exposure);
