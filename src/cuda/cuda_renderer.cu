@@ -687,6 +687,7 @@ FrameStats CudaRenderer::draw(const SceneData& s, const FramePlan& plan, Framebu
   const RenderOptions& options = plan.options;
   Impl& d = *impl_;
   FrameStats stats = plan.stats;
+  stats.threads = 1;  // one host thread drives the GPU
   const Clock::time_point frame_start = Clock::now();
   d.upload_scene(s);
   d.upload_frame_constants(s);
