@@ -53,8 +53,9 @@ int mtl(const uint8_t* data, size_t size) {
     const Limits limits = fuzz_limits();
     Diagnostics diagnostics(strict_for(size));
     std::vector<ObjMaterial> materials;
+    MaterialNames names;
     const std::string_view text(reinterpret_cast<const char*>(data), size);
-    parse_mtl(text, in_fixture("fuzz.mtl"), diagnostics, materials);
+    parse_mtl(text, in_fixture("fuzz.mtl"), diagnostics, materials, names);
     // The texture paths as the scene builder would open them (decoding them is the image
     // targets' and the scene target's job): resolved and checked against the sandbox.
     for (const ObjMaterial& m : materials)

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string_view>
 #include <system_error>
+#include <unordered_set>
 
 #include "io/image_io.h"
 
@@ -254,12 +255,14 @@ bool is_numeric_option(std::string_view name) {
 
 class MtlParser {
  public:
-  MtlParser(const std::string& path, Diagnostics& diagnostics, std::vector<ObjMaterial>& materials)
+  MtlParser(const std::string& path, Diagnostics& diagnostics, std::vector<ObjMaterial>& materials,
+            MaterialNames& names)
       : path_(path),
         folder_(fs::path(path).parent_path()),
         diagnostics_(diagnostics),
         repeated_(path, diagnostics),
-        materials_(materials) {}
+        materials_(materials),
+        names_(names) {}
 
   void parse(std::string_view text) {
     LineReader reader(text);
@@ -275,14 +278,11 @@ class MtlParser {
     if (iequals(key, "newmtl")) {
       const std::string_view name = rest_of_line(rest);
       if (name.empty()) throw InputError(path_, line_, "newmtl without a name");
-      for (const ObjMaterial& m : materials_) {
-        if (m.name == name) {
-          diagnostics_.warn(
-              path_, line_,
-              fmt::format("material '{}' defined again; the first one is used", name));
-          break;
-        }
-      }
+      // One warning however many names come again (with their count), not one each.
+      if (!names_.emplace(std::string(name), materials_.size()).second)
+        repeated_.add("defined again", line_, [&] {
+          return fmt::format("material '{}' defined again; the first one is used", name);
+        });
       current_ = materials_.size();
       materials_.emplace_back();
       materials_.back().name = std::string(name);
@@ -447,6 +447,7 @@ class MtlParser {
   Diagnostics& diagnostics_;
   RepeatedWarnings repeated_;
   std::vector<ObjMaterial>& materials_;  // shared by all the OBJ's libraries
+  MaterialNames& names_;                 // and the first of each name among them
   static constexpr size_t kNoMaterial = ~size_t(0);
   size_t current_ = kNoMaterial;  // this library's newmtl being filled
   int line_ = 0;
@@ -756,30 +757,20 @@ class ObjParser {
       current_material_ = -1;
       return;
     }
-    for (size_t i = 0; i < used_names_.size(); ++i) {
-      if (used_names_[i].name == name) {
-        current_material_ = int(i);
-        return;
-      }
-    }
-    current_material_ = int(used_names_.size());
-    used_names_.push_back({std::string(name), line_});
+    const auto [slot, added] = used_slots_.emplace(std::string(name), int(used_names_.size()));
+    current_material_ = slot->second;
+    if (added) used_names_.push_back({std::string(name), line_});
   }
 
   void resolve_materials() {
     std::vector<int> slot_to_material(used_names_.size(), -1);
     for (size_t i = 0; i < used_names_.size(); ++i) {
-      for (size_t m = 0; m < model_.materials.size(); ++m) {
-        if (model_.materials[m].name == used_names_[i].name) {
-          slot_to_material[i] = int(m);
-          break;  // the first definition of a name wins
-        }
-      }
-      if (slot_to_material[i] < 0) {
+      if (const auto m = material_names_.find(used_names_[i].name); m != material_names_.end())
+        slot_to_material[i] = int(m->second);  // the first definition of a name
+      else
         diagnostics_.warn(
             path_, used_names_[i].line,
             fmt::format("unknown material '{}': default material used", used_names_[i].name));
-      }
     }
     for (int& m : model_.triangle_material) {
       if (m >= 0) m = slot_to_material[size_t(m)];
@@ -826,17 +817,20 @@ class ObjParser {
     if (found == 0) paths.assign(1, whole);  // report the line as one name, not its pieces
     for (const std::string& path : paths) {
       if (!fs::is_regular_file(path, ec)) {
-        diagnostics_.warn(
-            path_, line_,
-            fmt::format("material library '{}' not found; default material used", path));
+        repeated_.add("no library " + path, line_, [&] {
+          return fmt::format("material library '{}' not found; default material used", path);
+        });
       } else {
         load_material_library(path);
       }
     }
   }
 
+  // Each library once, however many mtllib lines name it: its materials are there already.
   void load_material_library(const std::string& mtl_path) {
-    parse_mtl(read_text_file(mtl_path, limits_), mtl_path, diagnostics_, model_.materials);
+    if (!loaded_libraries_.insert(mtl_path).second) return;
+    parse_mtl(read_text_file(mtl_path, limits_), mtl_path, diagnostics_, model_.materials,
+              material_names_);
   }
 
   struct UsedName {
@@ -851,8 +845,11 @@ class ObjParser {
   RepeatedWarnings repeated_;
   Counts counts_;
   ObjModel model_;
-  std::vector<ObjCorner> face_;  // reused: no allocation per face
-  std::vector<UsedName> used_names_;
+  std::vector<ObjCorner> face_;                      // reused: no allocation per face
+  std::vector<UsedName> used_names_;                 // in order of first use: a slot each
+  std::unordered_map<std::string, int> used_slots_;  // the slot of each used name
+  MaterialNames material_names_;                     // of model_.materials
+  std::unordered_set<std::string> loaded_libraries_;
   int current_material_ = -1;  // index into used_names_ until resolve_materials()
   int line_ = 0;
 };
@@ -860,8 +857,8 @@ class ObjParser {
 }  // namespace
 
 void parse_mtl(std::string_view text, const std::string& path, Diagnostics& diagnostics,
-               std::vector<ObjMaterial>& materials) {
-  MtlParser(path, diagnostics, materials).parse(text);
+               std::vector<ObjMaterial>& materials, MaterialNames& names) {
+  MtlParser(path, diagnostics, materials, names).parse(text);
 }
 
 ObjModel parse_obj(std::string_view text, const std::string& path, const Limits& limits,

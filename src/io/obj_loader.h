@@ -8,6 +8,7 @@
 #include <glm/vec3.hpp>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "core/diagnostics.h"
@@ -56,9 +57,14 @@ ObjModel load_obj(const std::string& path, const Limits& limits, Diagnostics& di
 ObjModel parse_obj(std::string_view text, const std::string& path, const Limits& limits,
                    Diagnostics& diagnostics);
 
+// The first of each name among a list of materials (a name defined again is a warning, and its
+// first definition is used), kept beside the list while libraries are appended to it, so that
+// every lookup by name takes constant time.
+using MaterialNames = std::unordered_map<std::string, size_t>;
+
 // Appends the materials of one MTL library (text in memory, named `path`, texture paths
-// resolved against its folder) to `materials`.
+// resolved against its folder) to `materials`, and their new names to `names`.
 void parse_mtl(std::string_view text, const std::string& path, Diagnostics& diagnostics,
-               std::vector<ObjMaterial>& materials);
+               std::vector<ObjMaterial>& materials, MaterialNames& names);
 
 }  // namespace facet

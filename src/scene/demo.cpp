@@ -79,7 +79,7 @@ std::unique_ptr<SceneData> make_demo_scene(const LoadOptions& options) {
   sky.color = {0.55f, 0.65f, 0.9f};
   sky.irradiance = 1.2f;
   scene->lights.push_back(sky);
-  check_triangle_limit(*scene, "demo", options.limits);
+  check_triangle_limit(scene->triangle_count(), "demo", options.limits);
   return scene;
 }
 

@@ -2,6 +2,7 @@
 
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <unordered_set>
 
 #include "core/diagnostics.h"
 
@@ -74,11 +75,8 @@ class TreeBuilder : public nlohmann::json_sax<nlohmann::json> {
   bool start_array(std::size_t) override { return open(JsonNode::Kind::kArray); }
   bool end_array() override { return close(); }
   bool key(string_t& value) override {
-    JsonNode* object = stack_.back();
-    for (const auto& member : object->members) {
-      if (member.first == value)
-        throw InputError(file_, cursor_->line, "duplicate key \"" + value + "\"");
-    }
+    if (!is_new_key(value))
+      throw InputError(file_, cursor_->line, "duplicate key \"" + value + "\"");
     pending_key_ = value;
     pending_key_line_ = cursor_->line;
     return true;
@@ -113,8 +111,27 @@ class TreeBuilder : public nlohmann::json_sax<nlohmann::json> {
     return true;
   }
   bool close() {
+    if (stack_.size() <= key_sets_.size()) key_sets_[stack_.size() - 1].clear();
     stack_.pop_back();
     return true;
+  }
+  // Whether the innermost open object has no member `key` yet: a scan of its members while it
+  // has few, then a set of their keys (one per nesting depth, reused), so that an object of n
+  // keys is read in O(n), not O(n²).
+  bool is_new_key(const std::string& key) {
+    constexpr size_t kScannedMembers = 16;
+    const JsonNode& object = *stack_.back();
+    if (object.members.size() < kScannedMembers) {
+      for (const auto& member : object.members)
+        if (member.first == key) return false;
+      return true;
+    }
+    const size_t depth = stack_.size() - 1;
+    if (key_sets_.size() <= depth) key_sets_.resize(depth + 1);
+    std::unordered_set<std::string>& keys = key_sets_[depth];
+    if (keys.empty())
+      for (const auto& member : object.members) keys.insert(member.first);
+    return keys.insert(key).second;
   }
   bool add(JsonNode node, int line) {
     place(std::move(node), line);
@@ -144,6 +161,7 @@ class TreeBuilder : public nlohmann::json_sax<nlohmann::json> {
   // Pointers into the tree stay valid: a container is only appended to while it is the
   // innermost open one, and its children's storage is not touched after they close.
   std::vector<JsonNode*> stack_;
+  std::vector<std::unordered_set<std::string>> key_sets_;  // is_new_key's, per depth
   uint64_t values_ = 0;
   std::string pending_key_;
   int pending_key_line_ = 0;

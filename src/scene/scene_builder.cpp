@@ -93,6 +93,13 @@ int SceneBuilder::texture(const std::string& path, bool srgb) {
   return index;
 }
 
+std::shared_ptr<const MeshGeometry> SceneBuilder::primitive(
+    const std::string& key, const std::function<MeshGeometry()>& make) {
+  std::shared_ptr<const MeshGeometry>& geometry = primitives_[key];
+  if (!geometry) geometry = std::make_shared<MeshGeometry>(make());
+  return geometry;
+}
+
 const SceneBuilder::LoadedModel& SceneBuilder::model(const std::string& path, NormalsMode mode) {
   auto key = std::make_pair(path, int(mode));
   if (auto it = models_.find(key); it != models_.end()) return it->second;

@@ -252,8 +252,10 @@ glm::mat4 model_matrix(glm::vec3 translate, glm::vec3 rotate_degrees, glm::vec3 
   return glm::scale(m, scale);
 }
 
+// `scene_triangles`: the triangles of the objects before this one (a running total: summing
+// them again per object would make a scene of n objects cost n²).
 void read_object(const SceneFileReader& r, const JsonNode& node, const std::string& folder,
-                 SceneBuilder& builder, SceneData& scene) {
+                 SceneBuilder& builder, uint64_t scene_triangles, SceneData& scene) {
   r.expect_keys(node, "an object",
                 {"mesh", "primitive", "translate", "rotate", "scale", "normals", "material", "size",
                  "uv_scale", "radius", "tube", "segments", "rings"});
@@ -294,38 +296,45 @@ void read_object(const SceneFileReader& r, const JsonNode& node, const std::stri
       r.fail(*SceneFileReader::find(node, "normals"), "\"normals\" applies only to meshes");
     r.expect_kind(*primitive, Kind::kString, "\"primitive\"");
     const std::string& type = primitive->string;
-    MeshGeometry geometry;
     // A sphere or torus has segments × rings × 2 triangles: refused before it is built.
     auto grid_size = [&](int segments, int rings) {
       const uint64_t triangles = uint64_t(segments) * uint64_t(rings) * 2;
-      if (scene.triangle_count() + triangles > scene.limits.max_triangles)
+      if (scene_triangles + triangles > scene.limits.max_triangles)
         throw LimitError(r.file(), node.line,
                          "a " + type + " of " + std::to_string(triangles) +
                              " triangles takes the scene over the limit of " +
                              std::to_string(scene.limits.max_triangles));
       return std::pair{segments, rings};
     };
+    // The key spells every parameter exactly ({} of a float round-trips).
     if (type == "plane") {
-      geometry = make_plane(r.vec2(node, "size", glm::vec2(1.0f)),
-                            r.vec2(node, "uv_scale", glm::vec2(1.0f)));
+      const glm::vec2 size = r.vec2(node, "size", glm::vec2(1.0f));
+      const glm::vec2 uv_scale = r.vec2(node, "uv_scale", glm::vec2(1.0f));
+      object.geometry = builder.primitive(
+          fmt::format("plane {} {} {} {}", size.x, size.y, uv_scale.x, uv_scale.y),
+          [&] { return make_plane(size, uv_scale); });
     } else if (type == "cube") {
-      geometry = make_cube(r.scale3(node, "size", glm::vec3(1.0f)));
+      const glm::vec3 size = r.scale3(node, "size", glm::vec3(1.0f));
+      object.geometry = builder.primitive(fmt::format("cube {} {} {}", size.x, size.y, size.z),
+                                          [&] { return make_cube(size); });
     } else if (type == "sphere") {
       const float radius = r.ranged(node, {"radius", kNonNegative}, 0.5f);
       const auto [segments, rings] =
           grid_size(r.ranged(node, {"segments", kGridSize}, 32),
                     r.ranged(node, {"rings", {ValueRange::kIntegers, 2, 4096}}, 16));
-      geometry = make_sphere(radius, segments, rings);
+      object.geometry = builder.primitive(fmt::format("sphere {} {} {}", radius, segments, rings),
+                                          [&] { return make_sphere(radius, segments, rings); });
     } else if (type == "torus") {
       const float radius = r.ranged(node, {"radius", kNonNegative}, 1.0f);
       const float tube = r.ranged(node, {"tube", kNonNegative}, 0.25f);
       const auto [segments, rings] = grid_size(r.ranged(node, {"segments", kGridSize}, 48),
                                                r.ranged(node, {"rings", kGridSize}, 24));
-      geometry = make_torus(radius, tube, segments, rings);
+      object.geometry =
+          builder.primitive(fmt::format("torus {} {} {} {}", radius, tube, segments, rings),
+                            [&] { return make_torus(radius, tube, segments, rings); });
     } else {
       r.fail(*primitive, "unknown primitive \"" + type + "\" (plane, cube, sphere or torus)");
     }
-    object.geometry = std::make_shared<MeshGeometry>(std::move(geometry));
     add_material(Material{});
   }
   scene.objects.push_back(std::move(object));
@@ -333,10 +342,10 @@ void read_object(const SceneFileReader& r, const JsonNode& node, const std::stri
 
 }  // namespace
 
-void check_triangle_limit(const SceneData& scene, const std::string& file, const Limits& limits) {
-  if (scene.triangle_count() > limits.max_triangles)
+void check_triangle_limit(uint64_t triangles, const std::string& file, const Limits& limits) {
+  if (triangles > limits.max_triangles)
     throw LimitError(file, 0,
-                     "the scene has " + std::to_string(scene.triangle_count()) +
+                     "the scene has " + std::to_string(triangles) +
                          " triangles, over the limit of " + std::to_string(limits.max_triangles));
 }
 
@@ -368,9 +377,11 @@ std::unique_ptr<SceneData> load_scene_text(const std::string& text, const std::s
   }
   if (auto* node = SceneFileReader::find(root, "objects")) {
     r.expect_kind(*node, Kind::kArray, "\"objects\"");
+    uint64_t triangles = 0;
     for (const JsonNode& object : node->items) {
-      read_object(r, object, folder, builder, *scene);
-      check_triangle_limit(*scene, path, options.limits);
+      read_object(r, object, folder, builder, triangles, *scene);
+      triangles += scene->objects.back().geometry->indices.size() / 3;
+      check_triangle_limit(triangles, path, options.limits);
     }
   }
   scene->warnings = diagnostics.warnings();
@@ -392,7 +403,7 @@ std::unique_ptr<SceneData> load_bare_model(const std::string& path, const LoadOp
     object.materials.push_back(int(scene->materials.size()) - 1);
   }
   scene->objects.push_back(std::move(object));
-  check_triangle_limit(*scene, path, options.limits);
+  check_triangle_limit(scene->triangle_count(), path, options.limits);
 
   // A default light: a key light from above the camera's left shoulder, and a little ambient,
   // so an unknown model reads well without a scene file.

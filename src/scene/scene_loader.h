@@ -3,9 +3,11 @@
 // from code (demo.cpp). Textures are decoded once per (file, colour space) and shared.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
+#include <unordered_map>
 
 #include "core/diagnostics.h"
 #include "io/obj_loader.h"
@@ -22,8 +24,8 @@ std::unique_ptr<SceneData> load_scene_text(const std::string& text, const std::s
 std::unique_ptr<SceneData> load_bare_model(const std::string& path, const LoadOptions& options);
 std::unique_ptr<SceneData> make_demo_scene(const LoadOptions& options);
 
-// Throws InputError when the scene holds more triangles than limits.max_triangles.
-void check_triangle_limit(const SceneData& scene, const std::string& file, const Limits& limits);
+// Throws LimitError when a scene of `triangles` is over limits.max_triangles.
+void check_triangle_limit(uint64_t triangles, const std::string& file, const Limits& limits);
 
 // Places the camera outside the bounding sphere of everything, looking at its centre from the
 // front and a little above, and sets near/far to enclose it.
@@ -49,12 +51,18 @@ class SceneBuilder {
   // Adds a material built from an MTL entry (or the defaults, when null).
   Material from_mtl(const ObjMaterial* mtl);
 
+  // A primitive's geometry, made once per `key` (its type and every parameter): objects that
+  // are the same primitive share it, so that a scene of many cubes builds one.
+  std::shared_ptr<const MeshGeometry> primitive(const std::string& key,
+                                                const std::function<MeshGeometry()>& make);
+
  private:
   SceneData& scene_;
   const LoadOptions& options_;
   Diagnostics& diagnostics_;
   std::map<std::pair<std::string, bool>, int> textures_;
   std::map<std::pair<std::string, int>, LoadedModel> models_;
+  std::unordered_map<std::string, std::shared_ptr<const MeshGeometry>> primitives_;
   uint64_t texture_bytes_ = 0;
 };
 

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "support/test_support.h"
+
 namespace facet::test {
 
 // The facet binary of this build tree.
@@ -43,14 +45,5 @@ RunResult run_facet(const std::vector<std::string>& args, const std::string& dir
 int start_facet(const std::vector<std::string>& args, const std::string& dir,
                 const std::string& io_dir, const RunOptions& options = {});
 RunResult finish_facet(int pid, const std::string& io_dir);
-
-// True in a build with AddressSanitizer, which reserves terabytes of address space (so an
-// RLIMIT_AS cannot apply) and runs several times slower.
-constexpr bool kSanitizerBuild =
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-    true;
-#else
-    false;
-#endif
 
 }  // namespace facet::test

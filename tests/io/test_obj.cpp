@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -13,6 +14,7 @@
 
 #include "io/obj_loader.h"
 #include "support/allocation_counter.h"
+#include "support/cpu_time.h"
 #include "support/test_support.h"
 
 namespace facet {
@@ -194,8 +196,9 @@ TEST(ObjLoader, SeveralLibrariesAndNamesWithSpaces) {
   EXPECT_EQ(m.materials[1].ks, glm::vec3(0.0f));  // two.mtl's early Ks belongs to no material
   const auto& w = diagnostics.warnings();
   ASSERT_EQ(w.size(), 2u) << testing::PrintToString(w);
-  EXPECT_TRUE(contains(w[0], "two.mtl:2: material 'shared' defined again")) << w[0];
-  EXPECT_TRUE(contains(w[1], "two.mtl:1: 'Ks' before any newmtl ignored")) << w[1];
+  // A library's warnings that may repeat come together after it is read, in their first order.
+  EXPECT_TRUE(contains(w[0], "two.mtl:1: 'Ks' before any newmtl ignored")) << w[0];
+  EXPECT_TRUE(contains(w[1], "two.mtl:2: material 'shared' defined again")) << w[1];
 }
 
 TEST(ObjLoader, TexturePathsAreResolvedAgainstTheMtlFolder) {
@@ -652,6 +655,90 @@ TEST(ObjAssets, LargeModelsKeepTheirData) {
   const AssetOutcome suzanne = load_asset("suzanne_obj/suzanne.obj");
   ASSERT_EQ(suzanne.triangles, 968u);
   EXPECT_EQ(suzanne.model.normals.size(), 507u);
+}
+
+}  // namespace
+}  // namespace facet
+
+namespace facet {
+namespace {
+
+// n distinct material names, each used by one face (issue 21: the name lookups were scans).
+std::string obj_of_usemtl_names(size_t n) {
+  std::string text = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  for (size_t i = 0; i < n; ++i) text += "usemtl m" + std::to_string(i) + "\nf 1 2 3\n";
+  return text;
+}
+
+// Linear, not quadratic: 100k names took minutes when each was compared with all before it.
+TEST(LoaderScaling, HundredThousandUsemtlNamesLoadInUnderTwoSeconds) {
+  const std::string path = test::scratch_dir("usemtl_scaling") + "/m.obj";
+  const std::string text = obj_of_usemtl_names(100000);
+  Diagnostics diagnostics(false);
+  ObjModel model;
+  const double seconds = test::cpu_seconds([&] {
+    Diagnostics each(false);
+    model = parse_obj(text, path, Limits{}, each);
+    diagnostics = each;
+  });
+  ASSERT_EQ(model.triangle_material.size(), 100000u);
+  EXPECT_EQ(diagnostics.warnings().size(), 100000u);  // each name is unknown
+  if (!test::kSanitizerBuild) {
+    EXPECT_LT(seconds, 2.0) << "100k usemtl names";
+  }
+}
+
+TEST(LoaderScaling, NewmtlRedefinitionsWarnOnceWithTheirCount) {
+  auto mtl = [](size_t n) {
+    std::string text;
+    for (size_t i = 0; i < n; ++i) text += "newmtl m" + std::to_string(i) + "\nKd 1 0 0\n";
+    return text;
+  };
+  const std::string path = test::scratch_dir("newmtl_scaling") + "/m.mtl";
+  const std::string text = mtl(100000) + mtl(100000);
+  Diagnostics diagnostics(false);
+  std::vector<ObjMaterial> materials;
+  MaterialNames names;
+  const double seconds = test::cpu_seconds([&] {
+    Diagnostics each(false);
+    materials.clear();
+    names.clear();
+    parse_mtl(text, path, each, materials, names);
+    diagnostics = each;
+  });
+  // Every name defined twice: one warning with the count, not one per name.
+  ASSERT_EQ(diagnostics.warnings().size(), 1u);
+  EXPECT_TRUE(contains(diagnostics.warnings()[0],
+                       "m.mtl:200001: material 'm0' defined again; the first one is used "
+                       "(100000 times in this file)"))
+      << diagnostics.warnings()[0];
+  EXPECT_EQ(names.at("m99999"), 99999u);  // the first definition
+  if (!test::kSanitizerBuild) {
+    EXPECT_LT(seconds, 2.0) << "200k newmtl lines";
+  }
+}
+
+// 200k mtllib lines naming one library read it once: a second reading would define its
+// material again, which would warn.
+TEST(LoaderScaling, EachMaterialLibraryIsReadOnce) {
+  const std::string dir = test::scratch_dir("mtllib_once");
+  std::ofstream(dir + "/a.mtl") << "newmtl red\nKd 1 0 0\n";
+  std::string text = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  for (int i = 0; i < 200000; ++i) text += "mtllib a.mtl\n";
+  text += "usemtl red\nf 1 2 3\n";
+  Diagnostics diagnostics(false);
+  ObjModel model;
+  const double seconds = test::cpu_seconds([&] {
+    Diagnostics each(false);
+    model = parse_obj(text, dir + "/m.obj", Limits{}, each);
+    diagnostics = each;
+  });
+  EXPECT_TRUE(diagnostics.warnings().empty()) << diagnostics.warnings()[0];
+  ASSERT_EQ(model.materials.size(), 1u);
+  EXPECT_EQ(model.triangle_material[0], 0);
+  if (!test::kSanitizerBuild) {
+    EXPECT_LT(seconds, 2.0) << "200k mtllib lines";
+  }
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "scene/json_reader.h"
 #include "scene/primitives.h"
 #include "scene/scene_loader.h"
+#include "support/cpu_time.h"
 #include "support/test_support.h"
 
 namespace facet {
@@ -221,6 +222,49 @@ TEST(BareModel, IsFramedAndLit) {
     EXPECT_LT(std::abs(c.x / c.w), 1.0f);
     EXPECT_LT(std::abs(c.y / c.w), 1.0f);
     EXPECT_LT(std::abs(c.z / c.w), 1.0f);  // between near and far
+  }
+}
+
+}  // namespace
+}  // namespace facet
+
+namespace facet {
+namespace {
+
+// Linear, not quadratic (issue 21): 50k keys took 8 s when each key was compared with every
+// earlier one, and 40k objects 9 s when the triangle limit summed every object again.
+TEST(LoaderScaling, HalfAMillionJsonKeysParseInUnderTwoSeconds) {
+  std::string text = "{";
+  for (int i = 0; i < 500000; ++i) text += (i ? ",\"k" : "\"k") + std::to_string(i) + "\":0";
+  text += "}";
+  size_t members = 0;
+  const double seconds =
+      test::cpu_seconds([&] { members = parse_json(text, "s.json").members.size(); });
+  EXPECT_EQ(members, 500000u);
+  if (!test::kSanitizerBuild) {
+    EXPECT_LT(seconds, 2.0) << "500k JSON keys";
+  }
+  // A duplicate among many keys is still found, on its line.
+  text.back() = ',';
+  text += "\n\"k7\":1}";
+  try {
+    parse_json(text, "s.json");
+    FAIL() << "a duplicate key was accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "s.json:2: duplicate key \"k7\"");
+  }
+}
+
+TEST(LoaderScaling, TwoHundredThousandObjectsLoadInUnderTwoSeconds) {
+  std::string text = "{\"objects\": [";
+  for (int i = 0; i < 200000; ++i) text += std::string(i ? "," : "") + "{\"primitive\": \"cube\"}";
+  text += "]}";
+  size_t objects = 0;
+  const double seconds = test::cpu_seconds(
+      [&] { objects = load_scene_text(text, "s.json", LoadOptions{})->objects.size(); });
+  EXPECT_EQ(objects, 200000u);
+  if (!test::kSanitizerBuild) {
+    EXPECT_LT(seconds, 2.0) << "200k objects";
   }
 }
 
