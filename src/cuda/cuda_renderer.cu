@@ -394,7 +394,8 @@ struct CudaRenderer::Impl {
   void upload_frame_constants(const SceneData& s);
   size_t run_pass(const FrameView& view, PassBuffers& pass, FrameStats* stats);
   size_t scan(PassBuffers& pass, const uint32_t* counts, uint32_t* offsets, size_t n);
-  void draw_shadow_maps(const SceneData& s, const RenderOptions& options, FrameStats& stats);
+  void draw_shadow_maps(const SceneData& s, const std::vector<ShadowMap>& planned,
+                        const RenderOptions& options, FrameStats& stats);
   void update_bvh(const SceneData& s, const RenderOptions& options);
   ShadingData shading_data(PassBuffers& pass, const FrameView& view, const RenderOptions& o,
                            const SceneData& s);
@@ -604,17 +605,15 @@ size_t CudaRenderer::Impl::run_pass(const FrameView& view, PassBuffers& pass, Fr
   return pass.pieces;
 }
 
-void CudaRenderer::Impl::draw_shadow_maps(const SceneData& s, const RenderOptions& options,
-                                          FrameStats& stats) {
-  glm::vec3 lo, hi;
-  s.world_bounds(lo, hi);
+void CudaRenderer::Impl::draw_shadow_maps(const SceneData& s, const std::vector<ShadowMap>& planned,
+                                          const RenderOptions& options, FrameStats& stats) {
   shadow_plans.resize(s.lights.size());
   shadow_faces.resize(s.lights.size());
   std::vector<ShadowMapView> views(s.lights.size());
   const int size = options.shadow_map_size;
   for (size_t l = 0; l < s.lights.size(); ++l) {
     ShadowMap& plan = shadow_plans[l];
-    plan = plan_shadow_map(s.lights[l], size, lo, hi);
+    plan = planned[l];
     shadow_faces[l].resize(plan.faces.size());
     for (size_t f = 0; f < plan.faces.size(); ++f) {
       ShadowFace& face = plan.faces[f];
@@ -694,7 +693,7 @@ FrameStats CudaRenderer::draw(const SceneData& s, const FramePlan& plan, Framebu
 
   Clock::time_point t = Clock::now();
   if (plan.draw_shadow_maps)
-    d.draw_shadow_maps(s, options, stats);
+    d.draw_shadow_maps(s, plan.shadow_maps, options, stats);
   else if (plan.shadows == ShadowMode::kRay)
     d.update_bvh(s, options);
   stats.shadow_ms = elapsed_ms(t);

@@ -116,8 +116,8 @@ ShadowSource FrameRenderer::draw_shadows_and_geometry(const SceneData& scene, co
       // faces' (run_shadow_maps).
       const AlongsideTask geometry{
           [](void* run) { (*static_cast<decltype(run_geometry)*>(run))(1); }, &run_geometry};
-      geometry_done =
-          run_shadow_maps(scene, plan.options, plan.threads, shadow_work_, shadow_maps_, geometry);
+      geometry_done = run_shadow_maps(scene, plan.shadow_maps, plan.options, plan.threads,
+                                      shadow_work_, shadow_maps_, geometry);
       for (const ShadowMap& map : shadow_maps_.maps)
         stats.shadow_faces_drawn += int(map.faces.size());
     }

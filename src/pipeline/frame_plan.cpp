@@ -81,6 +81,7 @@ FrameStats FrameBackend::render(const SceneData& scene, const Camera& camera,
   if (plan.shadows == ShadowMode::kMap) {
     shadow_map_key(scene, options, frame_key_);
     plan.draw_shadow_maps = !options.cache_shadows || !(frame_key_ == drawn_key_);
+    if (plan.draw_shadow_maps) plan_shadow_maps(scene, options.shadow_map_size, plan.shadow_maps);
   }
   plan.stats = FrameStats{};
   plan.stats.threads = plan.threads;

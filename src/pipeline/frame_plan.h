@@ -20,6 +20,9 @@ struct FramePlan {
   // shadows == kMap and the maps of the backend's last frame were drawn for another key (or
   // options.cache_shadows is off): every face is drawn again this frame.
   bool draw_shadow_maps = false;
+  // With draw_shadow_maps, the shadow passes: each light's map with its faces' matrices
+  // (plan_shadow_maps), for the backend to draw.
+  std::vector<ShadowMap> shadow_maps;
   // What every backend reports whatever it draws: threads and triangles_in set; the stage
   // times and counts are the backend's to fill.
   FrameStats stats;

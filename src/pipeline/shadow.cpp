@@ -82,19 +82,18 @@ void raster_drawn_tiles(int threads, int size, ShadowWork& work, int first_face)
 
 }  // namespace
 
-bool run_shadow_maps(const SceneData& scene, const RenderOptions& options, int threads,
-                     ShadowWork& work, ShadowMapSet& set, AlongsideTask alongside) {
+bool run_shadow_maps(const SceneData& scene, const std::vector<ShadowMap>& planned,
+                     const RenderOptions& options, int threads, ShadowWork& work, ShadowMapSet& set,
+                     AlongsideTask alongside) {
   const int size = options.shadow_map_size;
   // Alpha-tested surfaces cut their shadows too (SPEC §4), sampled as the image samples them.
   make_texture_views(scene.textures, work.texture_views);
-  glm::vec3 lo, hi;
-  scene.world_bounds(lo, hi);
-  set.maps.resize(scene.lights.size());
+  set.maps.resize(planned.size());
   work.face_list.clear();
   work.face_maps.clear();
-  for (size_t l = 0; l < scene.lights.size(); ++l) {
+  for (size_t l = 0; l < planned.size(); ++l) {
     ShadowMap& map = set.maps[l];
-    plan_shadow_map(scene.lights[l], size, lo, hi, map);
+    adopt_shadow_plan(planned[l], map);
     for (ShadowFace& face : map.faces) {
       work.face_list.push_back(&face);
       work.face_maps.push_back(&map);

@@ -31,8 +31,10 @@ struct AlongsideTask {
   void (*run)(void* context) = nullptr;
   void* context = nullptr;
 };
-bool run_shadow_maps(const SceneData& scene, const RenderOptions& options, int threads,
-                     ShadowWork& work, ShadowMapSet& maps, AlongsideTask alongside = {});
+// `planned`: the frame's shadow passes (plan_shadow_maps), whose matrices `maps` take.
+bool run_shadow_maps(const SceneData& scene, const std::vector<ShadowMap>& planned,
+                     const RenderOptions& options, int threads, ShadowWork& work,
+                     ShadowMapSet& maps, AlongsideTask alongside = {});
 
 // What shadow maps depend on: when two frames' keys are equal, the maps can be reused.
 struct ShadowMapKey {

@@ -66,6 +66,29 @@ void plan_shadow_map(const Light& light, int size, glm::vec3 lo, glm::vec3 hi, S
   for (int f = 0; f < 6; ++f) aim_face(map.faces[f], light.position, forwards[f], ups[f], proj);
 }
 
+void plan_shadow_maps(const SceneData& scene, int size, std::vector<ShadowMap>& maps) {
+  glm::vec3 lo, hi;
+  scene.world_bounds(lo, hi);
+  maps.resize(scene.lights.size());
+  for (size_t l = 0; l < scene.lights.size(); ++l)
+    plan_shadow_map(scene.lights[l], size, lo, hi, maps[l]);
+}
+
+void adopt_shadow_plan(const ShadowMap& planned, ShadowMap& map) {
+  map.type = planned.type;
+  map.size = planned.size;
+  map.light_position = planned.light_position;
+  map.texel_size = planned.texel_size;
+  map.faces.resize(planned.faces.size());
+  for (size_t f = 0; f < planned.faces.size(); ++f) {
+    ShadowFace& face = map.faces[f];
+    face.view_projection = planned.faces[f].view_projection;
+    face.forward = planned.faces[f].forward;
+    face.right = planned.faces[f].right;
+    face.up = planned.faces[f].up;
+  }
+}
+
 ShadowMapView shadow_map_view(const ShadowMap& map) {
   ShadowMapView view;
   view.type = map.type;

@@ -66,6 +66,13 @@ struct ShadowMapView {
 };
 ShadowMapView shadow_map_view(const ShadowMap& map);
 
+// A frame's shadow passes: every light's map planned (plan_shadow_map) over the scene's world
+// bounds, into `maps`, one per light, whose faces keep their storage.
+void plan_shadow_maps(const SceneData& scene, int size, std::vector<ShadowMap>& maps);
+// `map` takes the planned map's light and faces (matrices and axes), and keeps its own depth
+// storage, which a backend draws into.
+void adopt_shadow_plan(const ShadowMap& planned, ShadowMap& map);
+
 // The faces (matrices, no depth yet) of one light's map, fitted to the scene's world bounds.
 ShadowMap plan_shadow_map(const Light& light, int size, glm::vec3 bounds_min, glm::vec3 bounds_max);
 // The same into `map`, whose faces keep their depth storage (steady-state frames allocate nothing).

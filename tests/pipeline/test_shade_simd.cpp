@@ -33,7 +33,9 @@ Comparison compare_paths(const SceneData& scene, RenderOptions options, int msaa
   ShadowMapSet maps;
   ShadowSource shadows;
   if (options.shadows == ShadowMode::kMap && !scene.lights.empty()) {
-    run_shadow_maps(scene, options, 1, work, maps);
+    std::vector<ShadowMap> planned;
+    plan_shadow_maps(scene, options.shadow_map_size, planned);
+    run_shadow_maps(scene, planned, options, 1, work, maps);
     shadows.mode = ShadowMode::kMap;
     shadows.maps = maps.views.data();
   }

@@ -36,10 +36,10 @@
 #include <string>
 #include <vector>
 
+#include "api/scene_access.h"
 #include "core/vec3_conversion.h"
 #include "facet/facet.h"
 #include "facet/image_file.h"
-#include "api/scene_access.h"
 #include "reference_shaders.h"
 #include "scene/option_ranges.h"
 #include "scene/scene.h"
@@ -355,21 +355,20 @@ class GlScene {
  private:
   GLint uniform(const char* name) const { return glGetUniformLocation(surface_program_, name); }
 
-  // Shadow maps (SPEC §5): facet's own plan of faces (plan_shadow_map, fitted to the same world
+  // Shadow maps (SPEC §5): facet's own plan of faces (plan_shadow_maps, fitted to the same world
   // bounds) gives the matrices; the depth images are GL's, drawn into DEPTH_COMPONENT32F layers
   // of one 2D array texture (not a GL cube map: facet's faces have their own orientation and
   // its PCF its own edge rule, which the GLSL lookup follows).
   void make_shadow_maps() {
     shadow_program_ = link_program(kShadowVertexShader, nullptr, kShadowFragmentShader);
     const int size = options_.shadow_map_size;
-    glm::vec3 lo, hi;
-    scene_.world_bounds(lo, hi);
+    std::vector<ShadowMap> plans;
+    plan_shadow_maps(scene_, size, plans);
     std::vector<GLint> first;
     std::vector<GLfloat> texel_sizes;
     std::vector<glm::mat4> matrices;
     std::vector<glm::vec3> forwards, rights, ups;
-    for (const Light& light : scene_.lights) {
-      ShadowMap plan = plan_shadow_map(light, size, lo, hi);
+    for (const ShadowMap& plan : plans) {
       first.push_back(GLint(matrices.size()));
       texel_sizes.push_back(plan.texel_size);
       for (const ShadowFace& face : plan.faces) {
