@@ -4,11 +4,14 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <charconv>
 #include <cinttypes>
+#include <climits>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <vector>
 
@@ -32,6 +35,34 @@ struct RenderFlags {
   bool cache_shadows = false;
   facet::Limits limits;
 };
+
+// A whole number of text, all of it, that fits `T`: no sign for an unsigned T, no wrap-around
+// (sscanf's %d and CLI11's unsigned conversion take "-1" and 2^64 + 1 as huge or small values).
+template <typename T>
+std::optional<T> parse_whole(std::string_view text) {
+  T value{};
+  const char* end = text.data() + text.size();
+  const auto [stop, error] = std::from_chars(text.data(), end, value);
+  if (error != std::errc() || stop != end) return std::nullopt;
+  return value;
+}
+
+// A byte or count limit (--max-*): a whole number 0..2^64-1, refused as a usage error otherwise.
+void add_limit_option(CLI::App& app, const char* name, uint64_t& limit, const char* help) {
+  app.add_option_function<std::string>(
+         name,
+         [&limit, name](const std::string& text) {
+           const std::optional<uint64_t> value = parse_whole<uint64_t>(text);
+           if (!value)
+             throw CLI::ValidationError(
+                 name,
+                 fmt::format("must be a whole number in 0..{}, not \"{}\"", UINT64_MAX, text));
+           limit = *value;
+         },
+         help)
+      ->type_name("UINT")
+      ->default_str(std::to_string(limit));
+}
 
 void add_render_flags(CLI::App& app, RenderFlags& f) {
   app.add_option("INPUT", f.input,
@@ -58,25 +89,21 @@ void add_render_flags(CLI::App& app, RenderFlags& f) {
   app.add_flag(
       "--cache-shadows", f.cache_shadows,
       "reuse shadow maps while lights and geometry stay put (bench: not rebuilt per frame)");
-  app.add_option("--max-file-size", f.limits.max_file_bytes, "limit: bytes per input file")
-      ->capture_default_str();
-  app.add_option("--max-triangles", f.limits.max_triangles, "limit: triangles in the scene")
-      ->capture_default_str();
+  add_limit_option(app, "--max-file-size", f.limits.max_file_bytes, "limit: bytes per input file");
+  add_limit_option(app, "--max-triangles", f.limits.max_triangles, "limit: triangles in the scene");
   app.add_option("--max-texture-size", f.limits.max_texture_dimension,
                  "limit: texture width or height")
       ->check(CLI::Range(1, 65535))  // at most 16 mip levels (shading/sampling.h)
       ->capture_default_str();
-  app.add_option("--max-texture-memory", f.limits.max_texture_bytes_total,
-                 "limit: bytes of decoded textures in total")
-      ->capture_default_str();
+  add_limit_option(app, "--max-texture-memory", f.limits.max_texture_bytes_total,
+                   "limit: bytes of decoded textures in total");
   app.add_option("--max-image-size", f.limits.max_output_dimension, "limit: output width or height")
       ->capture_default_str();
   app.add_option("--max-samples", f.limits.max_samples_per_pixel,
                  "limit: samples per pixel (msaa × ssaa²)")
       ->capture_default_str();
-  app.add_option("--max-memory", f.limits.max_frame_bytes,
-                 "limit: bytes of frame memory (sample buffers, outputs, shadow maps)")
-      ->capture_default_str();
+  add_limit_option(app, "--max-memory", f.limits.max_frame_bytes,
+                   "limit: bytes of frame memory (sample buffers, outputs, shadow maps)");
   app.add_option("--sandbox", f.limits.sandbox,
                  "read files (scene, models, MTL, textures) only from inside this folder");
 }
@@ -105,12 +132,22 @@ facet::Scene load_scene(const RenderFlags& f) {
   facet::RenderOptions& o = scene.options();
   facet::Camera& c = scene.camera();
   if (f.size) {
-    int w = 0, h = 0;
-    char extra;
-    if (std::sscanf(f.size->c_str(), "%dx%d%c", &w, &h, &extra) != 2)
-      throw facet::InputError("--size expects WxH, not \"" + *f.size + "\"");
-    o.width = w;
-    o.height = h;
+    // A side of any number of digits is a side: one too large for an int stays too large
+    // (INT_MAX), for the range check to refuse by name; anything else is not WxH.
+    auto side = [](std::string_view text) -> std::optional<int> {
+      const std::string_view digits = text.substr(!text.empty() && text[0] == '-');
+      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string_view::npos)
+        return std::nullopt;
+      const std::optional<int> value = parse_whole<int>(text);
+      return value ? value : text[0] == '-' ? INT_MIN : INT_MAX;
+    };
+    const std::string_view text(*f.size);
+    const size_t x = text.find('x');
+    const auto w = x == std::string_view::npos ? std::nullopt : side(text.substr(0, x));
+    const auto h = x == std::string_view::npos ? std::nullopt : side(text.substr(x + 1));
+    if (!w || !h) throw facet::InputError("--size expects WxH, not \"" + *f.size + "\"");
+    o.width = *w;
+    o.height = *h;
   }
   if (f.msaa) o.msaa = *f.msaa;
   if (f.ssaa) o.ssaa = *f.ssaa;

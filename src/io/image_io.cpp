@@ -301,8 +301,9 @@ void write_file_atomically(const std::string& path, const std::vector<uint8_t>& 
   if (ok) {
     std::filesystem::rename(temp, path, ec);
     if (ec) {
+      const std::string why = ec.message();  // before remove() overwrites ec
       std::filesystem::remove(temp, ec);
-      throw std::runtime_error(path + ": cannot write (rename failed: " + ec.message() + ")");
+      throw std::runtime_error(path + ": cannot write (" + why + ")");
     }
     sync_parent_folder(path);
     return;

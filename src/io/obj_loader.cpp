@@ -168,6 +168,12 @@ float parse_float(std::string_view token, const std::string& file, int line) {
   float value = 0.0f;
   if (token.empty()) throw InputError(file, line, "a number is missing");
   if (!try_parse_float(token, value)) {
+    // A finite number beyond a float's range (1e308) is not "not a number": say which it is.
+    double wide = 0.0;
+    const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), wide);
+    if (error == std::errc() && end == token.data() + token.size() && std::isfinite(wide))
+      throw InputError(file, line,
+                       fmt::format("'{}' is beyond the range of a float (±3.4e38)", token));
     throw InputError(file, line, fmt::format("'{}' is not a finite number", token));
   }
   return value;

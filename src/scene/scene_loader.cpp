@@ -319,16 +319,19 @@ void read_object(const SceneFileReader& r, const JsonNode& node, const std::stri
                                           [&] { return make_cube(size); });
     } else if (type == "sphere") {
       const float radius = r.ranged(node, {"radius", kNonNegative}, 0.5f);
-      const auto [segments, rings] =
+      // (Named ints, not a structured binding, which clang before 16 cannot capture.)
+      const std::pair<int, int> grid =
           grid_size(r.ranged(node, {"segments", kGridSize}, 32),
                     r.ranged(node, {"rings", {ValueRange::kIntegers, 2, 4096}}, 16));
+      const int segments = grid.first, rings = grid.second;
       object.geometry = builder.primitive(fmt::format("sphere {} {} {}", radius, segments, rings),
                                           [&] { return make_sphere(radius, segments, rings); });
     } else if (type == "torus") {
       const float radius = r.ranged(node, {"radius", kNonNegative}, 1.0f);
       const float tube = r.ranged(node, {"tube", kNonNegative}, 0.25f);
-      const auto [segments, rings] = grid_size(r.ranged(node, {"segments", kGridSize}, 48),
-                                               r.ranged(node, {"rings", kGridSize}, 24));
+      const std::pair<int, int> grid = grid_size(r.ranged(node, {"segments", kGridSize}, 48),
+                                                 r.ranged(node, {"rings", kGridSize}, 24));
+      const int segments = grid.first, rings = grid.second;
       object.geometry =
           builder.primitive(fmt::format("torus {} {} {} {}", radius, tube, segments, rings),
                             [&] { return make_torus(radius, tube, segments, rings); });

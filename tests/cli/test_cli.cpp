@@ -242,6 +242,39 @@ TEST_F(CliTest, SizeFlagZeroAndOverLimit) {
   }
 }
 
+// Issue 21: numbers never wrap. A side too large for an int is out of range by name, not
+// taken modulo 2^32, and a limit is a whole number of 0..2^64-1, not "-1" read as 2^64-1.
+TEST_F(CliTest, NumbersThatWouldWrapAreRefused) {
+  for (const char* size : {"4294967360x64", "99999999999x1", "64x99999999999999999999999"}) {
+    SCOPED_TRACE(size);
+    expect_input_error({"render", "demo", "-o", "out.png", "--size", size}, "error: \"");
+  }
+  expect_input_error({"render", "demo", "-o", "out.png", "--size", "4294967360x64"},
+                     "error: \"width\" must be an integer in 1..16384\n");
+  for (const char* flag :
+       {"--max-triangles", "--max-texture-memory", "--max-memory", "--max-file-size"}) {
+    for (const char* value : {"-1", "-5", "18446744073709551617", "1e9", "12abc"}) {
+      SCOPED_TRACE(std::string(flag) + " " + value);
+      expect_input_error({"render", "demo", "-o", "out.png", "--size", "8x8", flag, value},
+                         std::string("error: ") + flag + ": must be a whole number in 0..");
+    }
+  }
+  // The largest value is a value.
+  const auto r = run({"render", "demo", "-o", "out.png", "--size", "8x8", "--max-triangles",
+                      "18446744073709551615"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+// Issue 21: an output path that is a folder is refused with the real cause, the folder kept.
+TEST_F(CliTest, OutputOntoAFolderSaysWhy) {
+  fs::create_directory(fs::path(dir_) / "out.png");
+  const auto r = run({"render", "demo", "-o", "out.png", "--size", "8x8"});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("out.png: cannot write (Is a directory)"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("Success"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_directory(fs::path(dir_) / "out.png"));
+}
+
 // Issue 15: an option out of range is one message, from a flag as from a scene file, where it
 // also names the file and line.
 TEST_F(CliTest, OutOfRangeFlagAndSceneKeySayTheSame) {

@@ -354,6 +354,19 @@ TEST(ObjLoader, MissingMtlUnknownMaterialAndIgnoredStatementsWarn) {
   EXPECT_TRUE(contains(strict, "m.obj:1: material library")) << strict;
 }
 
+// Issue 21: a finite number too large for a float is named as that, not as "not a number".
+TEST(ObjLoader, NumberBeyondFloatRangeSaysSo) {
+  const std::string dir = facet::test::scratch_dir("obj_float_range");
+  const std::string path = write_file(dir, "m.obj", "v 0 0 0\nv 1e308 0 0\n");
+  Diagnostics diagnostics;
+  try {
+    load(path, diagnostics);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(contains(e.what(), "m.obj:2: '1e308' is beyond the range of a float")) << e.what();
+  }
+}
+
 TEST(ObjLoader, MtlErrorsNameTheMtlFileAndLine) {
   const std::string dir = facet::test::scratch_dir("obj_mtl_error");
   write_file(dir, "bad.mtl", "newmtl a\nKd 1 1 1\nNs nan\n");
