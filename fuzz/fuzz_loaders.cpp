@@ -41,7 +41,7 @@ int obj(const uint8_t* data, size_t size) {
     const Limits limits = fuzz_limits();
     Diagnostics diagnostics(strict_for(size));
     const std::string_view text(reinterpret_cast<const char*>(data), size);
-    const ObjModel model = parse_obj(text, in_fixture("fuzz.obj"), limits, diagnostics);
+    const MeshFile model = parse_obj(text, in_fixture("fuzz.obj"), limits, diagnostics);
     // Every normals mode reads the indices differently.
     const NormalsMode mode = NormalsMode(size / 2 % 3);
     build_mesh(model, mode);

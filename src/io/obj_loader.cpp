@@ -1,6 +1,6 @@
 // Wavefront OBJ/MTL parser: reads the whole file into memory, pre-scans it for element counts (so
 // an over-limit file is rejected before anything large is allocated), then parses it statement by
-// statement into ObjModel. Every malformed statement is an InputError naming FILE:LINE.
+// statement into MeshFile. Every malformed statement is an InputError naming FILE:LINE.
 #include "io/obj_loader.h"
 
 #include <fmt/format.h>
@@ -586,7 +586,7 @@ class ObjParser {
         diagnostics_(diagnostics),
         repeated_(path, diagnostics) {}
 
-  ObjModel run(std::string_view text) {
+  MeshFile run(std::string_view text) {
     counts_ = prescan(text, path_, limits_);
     model_.positions.reserve(counts_.positions);
     model_.uvs.reserve(counts_.uvs);
@@ -696,7 +696,7 @@ class ObjParser {
   }
 
   // One corner: v, v/vt, v//vn or v/vt/vn.
-  ObjCorner corner(std::string_view token) {
+  MeshCorner corner(std::string_view token) {
     const char* p = token.data();
     const char* end = p + token.size();
     const char* slash1 = static_cast<const char*>(std::memchr(p, '/', token.size()));
@@ -709,7 +709,7 @@ class ObjParser {
         (slash2 && std::memchr(slash2 + 1, '/', size_t(end - slash2 - 1)))) {
       throw InputError(path_, line_, fmt::format("malformed face corner '{}'", token));
     }
-    ObjCorner c;
+    MeshCorner c;
     c.position = resolve(raw, model_.positions.size(), counts_.positions);
     if (c.position < 0) {
       if (raw == 0) throw InputError(path_, line_, "vertex index 0 is invalid (OBJ counts from 1)");
@@ -850,8 +850,8 @@ class ObjParser {
   Diagnostics& diagnostics_;
   RepeatedWarnings repeated_;
   Counts counts_;
-  ObjModel model_;
-  std::vector<ObjCorner> face_;                      // reused: no allocation per face
+  MeshFile model_;
+  std::vector<MeshCorner> face_;                     // reused: no allocation per face
   std::vector<UsedName> used_names_;                 // in order of first use: a slot each
   std::unordered_map<std::string, int> used_slots_;  // the slot of each used name
   MaterialNames material_names_;                     // of model_.materials
@@ -867,12 +867,12 @@ void parse_mtl(std::string_view text, const std::string& path, Diagnostics& diag
   MtlParser(path, diagnostics, materials, names).parse(text);
 }
 
-ObjModel parse_obj(std::string_view text, const std::string& path, const Limits& limits,
+MeshFile parse_obj(std::string_view text, const std::string& path, const Limits& limits,
                    Diagnostics& diagnostics) {
   return ObjParser(path, limits, diagnostics).run(text);
 }
 
-ObjModel load_obj(const std::string& path, const Limits& limits, Diagnostics& diagnostics) {
+MeshFile load_obj(const std::string& path, const Limits& limits, Diagnostics& diagnostics) {
   return parse_obj(read_text_file(path, limits), path, limits, diagnostics);
 }
 

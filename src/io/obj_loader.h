@@ -4,8 +4,6 @@
 // render meshes. Texture paths are resolved relative to the MTL file; images are not loaded here.
 #pragma once
 
-#include <glm/vec2.hpp>
-#include <glm/vec3.hpp>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -13,48 +11,20 @@
 
 #include "core/diagnostics.h"
 #include "core/limits.h"
+#include "io/mesh_file.h"
 
 namespace facet {
-
-struct ObjMaterial {
-  std::string name;
-  glm::vec3 kd{0.8f}, ks{0.0f}, ke{0.0f};  // SPEC §3 defaults for keys the MTL leaves out
-  float ns = 1.0f;
-  float d = 1.0f;
-  // Image paths, already resolved against the MTL's folder ("" when absent).
-  std::string map_kd, map_ks, map_ke, map_d, map_bump;
-  float bump_multiplier = 1.0f;  // -bm
-};
-
-// One triangle corner: 0-based indices into ObjModel's arrays; -1 where the face gives none
-// (or gave one out of range, which was warned about).
-struct ObjCorner {
-  int position = -1;
-  int uv = -1;
-  int normal = -1;
-};
-
-struct ObjModel {
-  std::vector<glm::vec3> positions;
-  std::vector<glm::vec2> uvs;  // a third vt component is ignored
-  std::vector<glm::vec3> normals;
-  std::vector<ObjCorner> corners;      // 3 per triangle; n-gons fan-triangulated
-  std::vector<int> triangle_material;  // per triangle: index into materials, -1 = default
-  std::vector<ObjMaterial> materials;
-  int object_count = 0;  // `o` statements (at least 1 when there are faces)
-  int group_count = 0;   // `g` statements
-};
 
 // Throws InputError (FILE:LINE) for: missing/unreadable file, over-limit size or triangle count
 // (found by a pre-scan before anything large is allocated), a non-numeric/NaN/inf number, a
 // vertex index of 0 or out of range, a face with < 3 corners. Warns (Diagnostics) for: a missing
 // MTL file, an unknown material in usemtl, a uv or normal index out of range (dropped), `l`/`p`
 // elements (ignored), unknown statements.
-ObjModel load_obj(const std::string& path, const Limits& limits, Diagnostics& diagnostics);
+MeshFile load_obj(const std::string& path, const Limits& limits, Diagnostics& diagnostics);
 
 // The same on OBJ text already in memory; `path` names it in messages and is where its MTL
 // libraries are looked for.
-ObjModel parse_obj(std::string_view text, const std::string& path, const Limits& limits,
+MeshFile parse_obj(std::string_view text, const std::string& path, const Limits& limits,
                    Diagnostics& diagnostics);
 
 // The first of each name among a list of materials (a name defined again is a warning, and its

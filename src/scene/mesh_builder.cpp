@@ -6,8 +6,8 @@
 namespace facet {
 namespace {
 
-glm::vec3 face_cross(const ObjModel& model, size_t triangle) {
-  const ObjCorner* c = &model.corners[triangle * 3];
+glm::vec3 face_cross(const MeshFile& model, size_t triangle) {
+  const MeshCorner* c = &model.corners[triangle * 3];
   glm::vec3 p0 = model.positions[c[0].position], p1 = model.positions[c[1].position],
             p2 = model.positions[c[2].position];
   return glm::cross(p1 - p0, p2 - p0);  // length = twice the area: the weight for smooth normals
@@ -94,7 +94,7 @@ void finish_mesh(MeshGeometry& mesh) {
   }
 }
 
-MeshGeometry build_mesh(const ObjModel& model, NormalsMode mode) {
+MeshGeometry build_mesh(const MeshFile& model, NormalsMode mode) {
   MeshGeometry mesh;
   size_t triangles = model.corners.size() / 3;
   mesh.indices.reserve(triangles * 3);
@@ -112,7 +112,7 @@ MeshGeometry build_mesh(const ObjModel& model, NormalsMode mode) {
 
   VertexWelder welder(mesh);
   for (size_t t = 0; t < triangles; ++t) {
-    const ObjCorner* c = &model.corners[t * 3];
+    const MeshCorner* c = &model.corners[t * 3];
     bool file_normals =
         mode == NormalsMode::kFile && c[0].normal >= 0 && c[1].normal >= 0 && c[2].normal >= 0;
     glm::vec3 flat = safe_normalize(face_cross(model, t));

@@ -17,7 +17,7 @@ struct EnumNames<NormalsMode> {
 
 // `file`: the file's normals, flat face normals on faces that have none; `flat`: face normals;
 // `smooth`: area-weighted vertex normals over all faces sharing a position.
-MeshGeometry build_mesh(const ObjModel& model, NormalsMode mode);
+MeshGeometry build_mesh(const MeshFile& model, NormalsMode mode);
 
 // Completes a mesh whose positions, normals, uvs and indices are set: bounds_min/bounds_max
 // and per-vertex tangents.

@@ -109,7 +109,7 @@ const SceneBuilder::LoadedModel& SceneBuilder::model(const std::string& path, No
   for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
   if (extension != ".obj")
     throw InputError(path, 0, "unknown model type \"" + extension + "\" (expected an .obj model)");
-  ObjModel obj = load_obj(path, options_.limits, diagnostics_);
+  MeshFile obj = load_obj(path, options_.limits, diagnostics_);
   LoadedModel loaded;
   loaded.geometry = std::make_shared<MeshGeometry>(build_mesh(obj, mode));
   loaded.materials = std::move(obj.materials);

@@ -33,13 +33,13 @@ std::string write_file(const std::string& dir, const std::string& name,
   return path.string();
 }
 
-ObjModel load(const std::string& path, Diagnostics& diagnostics) {
+MeshFile load(const std::string& path, Diagnostics& diagnostics) {
   return load_obj(path, Limits{}, diagnostics);
 }
 
-ObjModel load_quiet(const std::string& path) {
+MeshFile load_quiet(const std::string& path) {
   Diagnostics diagnostics;
-  ObjModel model = load(path, diagnostics);
+  MeshFile model = load(path, diagnostics);
   EXPECT_TRUE(diagnostics.warnings().empty())
       << "first warning: " << diagnostics.warnings().front();
   return model;
@@ -57,7 +57,7 @@ std::string error_of(const std::string& test, const std::string& content, bool s
   return "";
 }
 
-size_t triangles(const ObjModel& m) {
+size_t triangles(const MeshFile& m) {
   return m.corners.size() / 3;
 }
 
@@ -71,7 +71,7 @@ TEST(ObjLoader, QuadAndPentagonAreFanTriangulated) {
   const std::string dir = facet::test::scratch_dir("obj_fan");
   const std::string path =
       write_file(dir, "m.obj", std::string(kSquare) + "v 0.5 2 0\nf 1 2 3 4\nf 1 2 3 5 4\n");
-  const ObjModel m = load_quiet(path);
+  const MeshFile m = load_quiet(path);
   ASSERT_EQ(triangles(m), 5u);
   ASSERT_EQ(m.triangle_material.size(), 5u);
   const int expected[5][3] = {{0, 1, 2}, {0, 2, 3}, {0, 1, 2}, {0, 2, 4}, {0, 4, 3}};
@@ -94,7 +94,7 @@ TEST(ObjLoader, NegativeIndicesAreRelativeToTheVerticesSoFar) {
   const std::string path = write_file(
       dir, "m.obj",
       std::string(kSquare) + "f -4 -3 -2 -1\nv 5 5 5\nvt 0 0\nvt 1 1\nf -5 -1/-1 -2/-2\n");
-  const ObjModel m = load_quiet(path);
+  const MeshFile m = load_quiet(path);
   ASSERT_EQ(triangles(m), 3u);
   EXPECT_EQ(m.corners[0].position, 0);
   EXPECT_EQ(m.corners[4].position, 2);
@@ -114,7 +114,7 @@ TEST(ObjLoader, AllCornerFormsAndMissingParts) {
                                           "f 1//2 2//1 3//2\n"
                                           "f 1/2 2/1 3/2\n"
                                           "f 1/1/2 2/2/1 3 \n");
-  const ObjModel m = load_quiet(path);
+  const MeshFile m = load_quiet(path);
   ASSERT_EQ(triangles(m), 3u);
   ASSERT_EQ(m.uvs.size(), 2u);
   EXPECT_EQ(m.uvs[0], glm::vec2(0.25f, 0.5f));  // the third vt component is ignored
@@ -132,7 +132,7 @@ TEST(ObjLoader, AllCornerFormsAndMissingParts) {
 
 TEST(ObjLoader, ForwardReferencesToLaterVerticesAreAllowed) {
   const std::string dir = facet::test::scratch_dir("obj_forward");
-  const ObjModel m = load_quiet(write_file(dir, "m.obj", "f 1 2 3\n" + std::string(kSquare)));
+  const MeshFile m = load_quiet(write_file(dir, "m.obj", "f 1 2 3\n" + std::string(kSquare)));
   ASSERT_EQ(triangles(m), 1u);
   EXPECT_EQ(m.corners[2].position, 2);
 }
@@ -151,7 +151,7 @@ TEST(ObjLoader, ObjectsGroupsAndMaterials) {
                      "mtllib a.mtl\n"
                      "o first\ng a b\nf 1 2 3\nusemtl red\nf 1 3 4\n"
                      "o second\ng c\ng d\nusemtl defaults\nf 1 2 4 3\nusemtl grey\nf 4 3 2\n");
-  const ObjModel m = load_quiet(path);
+  const MeshFile m = load_quiet(path);
   EXPECT_EQ(m.object_count, 2);
   EXPECT_EQ(m.group_count, 3);
   ASSERT_EQ(m.materials.size(), 3u);
@@ -187,7 +187,7 @@ TEST(ObjLoader, SeveralLibrariesAndNamesWithSpaces) {
                  "mtllib one.mtl two.mtl\nmtllib sub dir\\my lib.mtl\n" + std::string(kSquare) +
                      "usemtl shared\nf 1 2 3\nusemtl only one\nf 1 2 3\nusemtl spaced\nf 1 2 3\n");
   Diagnostics diagnostics;
-  const ObjModel m = load(path, diagnostics);
+  const MeshFile m = load(path, diagnostics);
   ASSERT_EQ(m.materials.size(), 4u);
   EXPECT_EQ(m.materials[1].name, "only one");
   EXPECT_EQ(m.materials[3].name, "spaced");
@@ -215,7 +215,7 @@ TEST(ObjLoader, TexturePathsAreResolvedAgainstTheMtlFolder) {
              "newmtl norm\n"
              "norm -bm 2 n.png\n");
   const std::string path = write_file(dir, "m.obj", "mtllib materials/lib.mtl\n");
-  const ObjModel m = load_quiet(path);
+  const MeshFile m = load_quiet(path);
   ASSERT_EQ(m.materials.size(), 3u);
   const std::string folder = (fs::path(dir) / "materials").lexically_normal().generic_string();
   const ObjMaterial& wood = m.materials[0];
@@ -241,7 +241,7 @@ TEST(ObjLoader, LineEndingsTabsCommentsContinuationAndBom) {
                                       "\r\n   \t\r\n"
                                       "f 1 2 \\\n3 4\r\n"
                                       "f 1 2 3");  // no newline at the end
-  const ObjModel m = load_quiet(path);
+  const MeshFile m = load_quiet(path);
   ASSERT_EQ(m.positions.size(), 4u);
   EXPECT_EQ(m.positions[2], glm::vec3(1, 1, 0));
   EXPECT_EQ(m.positions[3], glm::vec3(0, 1, 0));
@@ -300,7 +300,7 @@ TEST(ObjLoader, UvOrNormalIndexOutOfRangeIsAWarningAndDropped) {
       write_file(dir, "m.obj", std::string(kSquare) + "vt 0 0\nf 1/1 2/5 3/0\nf 1//1 2//2 3//-1\n");
   {
     Diagnostics diagnostics;
-    const ObjModel m = load(path, diagnostics);
+    const MeshFile m = load(path, diagnostics);
     ASSERT_EQ(triangles(m), 2u);
     EXPECT_EQ(m.corners[0].uv, 0);
     EXPECT_EQ(m.corners[1].uv, -1);
@@ -330,7 +330,7 @@ TEST(ObjLoader, MissingMtlUnknownMaterialAndIgnoredStatementsWarn) {
                      "usemtl nowhere\nf 1 2 3\nl 1 2\nl 2 3\np 1\ncstype bezier\n"
                      "cstype rat bezier\nvp 0 0\ns off\nf 1 3 4\n");
   Diagnostics diagnostics;
-  const ObjModel m = load(path, diagnostics);
+  const MeshFile m = load(path, diagnostics);
   EXPECT_EQ(triangles(m), 2u);
   EXPECT_EQ(m.triangle_material, (std::vector<int>{-1, -1}));
   const auto& w = diagnostics.warnings();
@@ -392,7 +392,7 @@ TEST(ObjLoader, MtlWarnings) {
   const std::string dir = facet::test::scratch_dir("obj_mtl_warnings");
   write_file(dir, "warn.mtl", "Kd 1 1 1\nnewmtl a\nPr 0.5\nmap_Kd\nmap_Kd -zz 1 t.png\n");
   Diagnostics diagnostics;
-  const ObjModel m = load(write_file(dir, "m.obj", "mtllib warn.mtl\n"), diagnostics);
+  const MeshFile m = load(write_file(dir, "m.obj", "mtllib warn.mtl\n"), diagnostics);
   ASSERT_EQ(m.materials.size(), 1u);
   EXPECT_EQ(m.materials[0].kd, glm::vec3(0.8f));
   const std::string folder = fs::path(dir).lexically_normal().generic_string();
@@ -478,7 +478,7 @@ struct AssetOutcome {
   std::optional<size_t> triangles;  // empty = InputError
   std::string error;
   std::vector<std::string> warnings;
-  ObjModel model;
+  MeshFile model;
 };
 
 AssetOutcome load_asset(const std::string& relative) {
@@ -621,12 +621,12 @@ TEST(ObjAssets, TrickyFilesQuirks) {
     ASSERT_EQ(o.warnings.size(), 1u) << testing::PrintToString(o.warnings);
     EXPECT_TRUE(contains(o.warnings[0], ":21: normal index 1 out of range (0 normals)"))
         << o.warnings[0];
-    for (const ObjCorner& c : o.model.corners) EXPECT_EQ(c.normal, -1);
+    for (const MeshCorner& c : o.model.corners) EXPECT_EQ(c.normal, -1);
   }
   {
     const AssetOutcome o = load_asset("obj_tricky_tinyobjloader/catmark_torus_creases0.obj");
     EXPECT_EQ(o.warnings.size(), 2u) << testing::PrintToString(o.warnings);  // vn indices, `t`
-    for (const ObjCorner& c : o.model.corners) {
+    for (const MeshCorner& c : o.model.corners) {
       EXPECT_EQ(c.normal, -1);
       EXPECT_GE(c.uv, 0);
     }
@@ -660,7 +660,7 @@ TEST(ObjAssets, LargeModelsKeepTheirData) {
   EXPECT_EQ(diablo.model.uvs.size(), 3263u);
   EXPECT_EQ(diablo.model.normals.size(), 2519u);
   EXPECT_EQ(diablo.model.group_count, 2);
-  for (const ObjCorner& c : diablo.model.corners) {
+  for (const MeshCorner& c : diablo.model.corners) {
     EXPECT_GE(c.uv, 0);
     EXPECT_GE(c.normal, 0);
   }
@@ -688,7 +688,7 @@ TEST(LoaderScaling, HundredThousandUsemtlNamesLoadInUnderTwoSeconds) {
   const std::string path = test::scratch_dir("usemtl_scaling") + "/m.obj";
   const std::string text = obj_of_usemtl_names(100000);
   Diagnostics diagnostics(false);
-  ObjModel model;
+  MeshFile model;
   const double seconds = test::cpu_seconds([&] {
     Diagnostics each(false);
     model = parse_obj(text, path, Limits{}, each);
@@ -740,7 +740,7 @@ TEST(LoaderScaling, EachMaterialLibraryIsReadOnce) {
   for (int i = 0; i < 200000; ++i) text += "mtllib a.mtl\n";
   text += "usemtl red\nf 1 2 3\n";
   Diagnostics diagnostics(false);
-  ObjModel model;
+  MeshFile model;
   const double seconds = test::cpu_seconds([&] {
     Diagnostics each(false);
     model = parse_obj(text, dir + "/m.obj", Limits{}, each);
