@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cinttypes>
 #include <climits>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -28,9 +29,11 @@ constexpr const char* kDemoInput = "demo";
 // Options shared by render and bench: each overrides the scene file when given.
 struct RenderFlags {
   std::string input;
-  std::optional<std::string> size, filter, shadows, cull, backend, camera_pos, look_at, up;
+  std::optional<std::string> size, filter, shadows, cull, backend, camera_pos, look_at, up,
+      background, light_rig, up_axis;
   std::optional<int> msaa, ssaa, anisotropy, shadow_map_size, threads;
-  std::optional<float> fov, exposure;
+  std::optional<float> fov, exposure, azimuth, elevation, distance, near_plane, far_plane, ortho;
+  std::string map_kd, map_normal;
   bool strict = false;
   bool cache_shadows = false;
   facet::Limits limits;
@@ -66,7 +69,7 @@ void add_limit_option(CLI::App& app, const char* name, uint64_t& limit, const ch
 
 void add_render_flags(CLI::App& app, RenderFlags& f) {
   app.add_option("INPUT", f.input,
-                 "scene (.json), model (.obj), or \"demo\" for the built-in scene")
+                 "scene (.json), model (.obj, .ply, .stl), or \"demo\" for the built-in scene")
       ->required();
   app.add_option("--size", f.size, "image size WxH");
   app.add_option("--msaa", f.msaa, "MSAA samples per pixel: 1, 2, 4 or 8");
@@ -83,7 +86,25 @@ void add_render_flags(CLI::App& app, RenderFlags& f) {
   app.add_option("--camera-pos", f.camera_pos, "camera position x,y,z");
   app.add_option("--look-at", f.look_at, "camera target x,y,z");
   app.add_option("--up", f.up, "camera up vector x,y,z");
-  app.add_option("--fov", f.fov, "vertical field of view in degrees");
+  app.add_option("--fov", f.fov, "vertical field of view in degrees (re-frames a bare model)");
+  app.add_option("--azimuth", f.azimuth,
+                 "orbit the scene's centre: degrees about +Y, 0 looking down -Z (default 0)");
+  app.add_option("--elevation", f.elevation,
+                 "orbit the scene's centre: degrees above the horizon (default 20)");
+  app.add_option("--distance", f.distance,
+                 "orbit the scene's centre at this distance (default: the nearest that frames it)");
+  app.add_option("--near", f.near_plane, "near clip plane (a bare model's is fitted to it)");
+  app.add_option("--far", f.far_plane, "far clip plane (a bare model's is fitted to it)");
+  app.add_option("--ortho", f.ortho, "orthographic camera showing this height");
+  app.add_option("--up-axis", f.up_axis,
+                 "the bare model's up axis, turned upright: " + facet::enum_name_list<facet::Axis>());
+  app.add_option("--background", f.background, "background: R,G,B (linear) or transparent");
+  app.add_option("--light-rig", f.light_rig,
+                 "lights that move with the camera: " + facet::enum_name_list<facet::LightRig>() +
+                     " (bare models: studio; scene files: none, their own lights kept)");
+  app.add_option("--map-kd", f.map_kd, "bare model: diffuse texture for every material");
+  app.add_option("--map-normal", f.map_normal,
+                 "bare model: tangent-space normal map for every material");
   app.add_option("--exposure", f.exposure, "exposure multiplier before the sRGB encode");
   app.add_flag("--strict", f.strict, "treat every warning as an error (exit 2)");
   app.add_flag(
@@ -116,6 +137,61 @@ facet::Vec3 parse_vec3(const std::string& text, const char* flag) {
   return v;
 }
 
+// The camera flags as messages name them, the scene's own key for what no flag gave.
+facet::CameraNames camera_flag_names(const RenderFlags& f) {
+  facet::CameraNames names;
+  if (f.camera_pos || f.azimuth || f.elevation || f.distance) names.position = "--camera-pos";
+  if (f.look_at) names.look_at = "--look-at";
+  if (f.up) names.up = "--up";
+  if (f.fov) names.fov_y = "--fov";
+  if (f.ortho) names.ortho_height = "--ortho";
+  if (f.near_plane) names.near_plane = "--near";
+  if (f.far_plane) names.far_plane = "--far";
+  return names;
+}
+
+// The camera of SPEC §2's flags: an orbit about the scene's centre, or a position and target;
+// a bare model's automatic camera is framed again when the picture's shape or field changes.
+void apply_camera_flags(const RenderFlags& f, facet::Scene& scene) {
+  facet::Camera& c = scene.camera();
+  const bool orbit = f.azimuth || f.elevation || f.distance;
+  const bool placed = f.camera_pos || f.look_at;
+  if (orbit && placed)
+    throw facet::InputError(
+        "--azimuth, --elevation and --distance orbit the scene's centre: give them or "
+        "--camera-pos/--look-at, not both");
+  for (const auto& [flag, value] : {std::pair{"--azimuth", f.azimuth},
+                                    std::pair{"--elevation", f.elevation}})
+    if (value && !std::isfinite(*value))
+      throw facet::InputError(fmt::format("{} must be finite", flag));
+  if (f.distance && !(*f.distance > 0 && std::isfinite(*f.distance)))
+    throw facet::InputError("--distance must be finite and > 0");
+  if (f.ortho) {
+    c.projection = facet::Projection::kOrthographic;
+    c.ortho_height = *f.ortho;
+  }
+  if (f.fov) c.fov_y_degrees = *f.fov;
+  const bool automatic = c.fit_depth_range;  // a bare model's camera
+  if (orbit || (automatic && !placed && (f.size || f.fov || f.ortho))) {
+    facet::Orbit where;
+    where.azimuth_degrees = f.azimuth.value_or(where.azimuth_degrees);
+    where.elevation_degrees = f.elevation.value_or(where.elevation_degrees);
+    where.distance = f.distance.value_or(0.0f);
+    scene.frame(where);
+    if (f.ortho) c.ortho_height = *f.ortho;
+  }
+  if (f.camera_pos) c.position = parse_vec3(*f.camera_pos, "--camera-pos");
+  if (f.look_at) c.look_at = parse_vec3(*f.look_at, "--look-at");
+  if (f.up) c.up = parse_vec3(*f.up, "--up");
+  if (f.near_plane) c.near_plane = *f.near_plane;
+  if (f.far_plane) c.far_plane = *f.far_plane;
+  if (f.near_plane || f.far_plane) c.fit_depth_range = false;
+  const std::string warning = facet::check_camera(c, camera_flag_names(f));
+  if (warning.empty()) return;
+  if (f.strict) throw facet::InputError(warning);
+  fmt::print(stderr, "warning: {}\n", warning);
+}
+
 facet::Scene load_scene(const RenderFlags& f) {
   std::error_code ec;
   if (!f.limits.sandbox.empty() && !std::filesystem::is_directory(f.limits.sandbox, ec))
@@ -123,6 +199,9 @@ facet::Scene load_scene(const RenderFlags& f) {
   facet::LoadOptions load;
   load.limits = f.limits;
   load.strict = f.strict;
+  if (f.up_axis) load.up_axis = facet::parse_enum<facet::Axis>(*f.up_axis, "--up-axis");
+  load.map_kd = f.map_kd;
+  load.map_normal = f.map_normal;
   facet::Scene scene = f.input == kDemoInput && !std::filesystem::exists(f.input)
                            ? facet::Scene::demo(load)
                            : facet::Scene::load(f.input, load);
@@ -130,7 +209,6 @@ facet::Scene load_scene(const RenderFlags& f) {
     fmt::print(stderr, "warning: {}\n", warning);
 
   facet::RenderOptions& o = scene.options();
-  facet::Camera& c = scene.camera();
   if (f.size) {
     // A side of any number of digits is a side: one too large for an int stays too large
     // (INT_MAX), for the range check to refuse by name; anything else is not WxH.
@@ -160,11 +238,22 @@ facet::Scene load_scene(const RenderFlags& f) {
   if (f.shadows) o.shadows = facet::parse_enum<facet::ShadowMode>(*f.shadows, "--shadows");
   if (f.cull) o.cull = facet::parse_enum<facet::CullMode>(*f.cull, "--cull");
   if (f.backend) o.backend = facet::parse_enum<facet::Backend>(*f.backend, "--backend");
-  if (f.camera_pos) c.position = parse_vec3(*f.camera_pos, "--camera-pos");
-  if (f.look_at) c.look_at = parse_vec3(*f.look_at, "--look-at");
-  if (f.up) c.up = parse_vec3(*f.up, "--up");
-  if (f.fov) c.fov_y_degrees = *f.fov;
+  if (f.light_rig) o.light_rig = facet::parse_enum<facet::LightRig>(*f.light_rig, "--light-rig");
+  if (f.background) {
+    o.transparent_background = *f.background == "transparent";
+    if (!o.transparent_background) o.background = parse_vec3(*f.background, "--background");
+  }
+  apply_camera_flags(f, scene);
   return scene;
+}
+
+// The frame's warnings (SPEC §2: a picture that is probably not what was meant), or with
+// --strict the first of them as the error.
+void report_frame_warnings(const facet::FrameStats& stats, bool strict) {
+  for (const std::string& warning : stats.warnings) {
+    if (strict) throw facet::InputError(warning);
+    fmt::print(stderr, "warning: {}\n", warning);
+  }
 }
 
 std::string stats_json(const facet::FrameStats& s, uint64_t peak_rss_kb) {
@@ -201,6 +290,7 @@ int run_render(const RenderFlags& f, const std::string& output, const std::strin
   facet::Renderer renderer;
   facet::Framebuffer frame;
   facet::FrameStats frame_stats = renderer.render(scene, frame);
+  report_frame_warnings(frame_stats, f.strict);
   facet::write_png_rgba(output, frame.width, frame.height, frame.rgba8.data());
   if (!depth.empty())
     facet::write_float_file(depth, frame.width, frame.height, 1, frame.depth.data());
@@ -222,11 +312,15 @@ int run_bench(const RenderFlags& f, int frames, int warmup) {
   facet::Scene scene = load_scene(f);
   facet::Renderer renderer;
   facet::Framebuffer frame;
-  for (int i = 0; i < warmup; ++i) renderer.render(scene, frame);
+  for (int i = 0; i < warmup; ++i) {
+    const facet::FrameStats s = renderer.render(scene, frame);
+    if (i == 0) report_frame_warnings(s, f.strict);
+  }
   std::vector<double> total, vertex, setup, bin, raster, shade, resolve, shadow;
   int threads = 1;
   for (int i = 0; i < frames; ++i) {
     facet::FrameStats s = renderer.render(scene, frame);
+    if (i == 0 && warmup == 0) report_frame_warnings(s, f.strict);
     total.push_back(s.total_ms);
     vertex.push_back(s.vertex_ms);
     setup.push_back(s.setup_ms);

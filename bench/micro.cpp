@@ -144,7 +144,7 @@ void BM_RasterTile(benchmark::State& state) {
   std::vector<float> depth(ids.size());
   const TileSamples tile{0, 0, samples, ids.data(), depth.data()};
   SceneData scene;
-  const ShadingData alpha = make_shading_data(scene, t.in.vertices, t.in.sources, t.attributes, {},
+  const ShadingData alpha = make_shading_data(scene, FrameLighting{}, t.in.vertices, t.in.sources, t.attributes, {},
                                               t.view, TextureFilter::kBilinear, 1);
   double area = 0;  // pixels covered, summed over triangles (overdraw included)
   for (const TriangleAttributes& a : t.attributes)
@@ -307,8 +307,10 @@ void BM_ShadeTile(benchmark::State& state) {
   }
   std::vector<TextureView> views;
   make_texture_views(scene.textures, views);
-  const ShadingData shading = make_shading_data(scene, t.in.vertices, t.in.sources, t.attributes,
-                                                views, t.view, TextureFilter::kBilinear, 1);
+  const FrameLighting lighting{scene.lights, scene.ambient};
+  const ShadingData shading =
+      make_shading_data(scene, lighting, t.in.vertices, t.in.sources, t.attributes, views, t.view,
+                        TextureFilter::kBilinear, 1);
   std::vector<uint32_t> ids(kTilePixels);
   std::vector<float> depth(kTilePixels);
   const TileSamples tile{0, 0, 1, ids.data(), depth.data()};
@@ -351,7 +353,7 @@ void BM_Resolve(benchmark::State& state) {
   Framebuffer out;
   prepare_framebuffer(kWidth, kHeight, false, out);
   for (auto _ : state) {
-    run_resolve(linear, visibility, 1, 1.0f, {0, 0, kWidth, kHeight}, out);
+    run_resolve(linear, visibility, {}, {0, 0, kWidth, kHeight}, out);
     benchmark::DoNotOptimize(out.rgba8.data());
   }
   state.SetItemsProcessed(state.iterations() * int64_t(kWidth) * kHeight);

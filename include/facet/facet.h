@@ -34,20 +34,60 @@ class LimitError : public InputError {
   using InputError::InputError;
 };
 
-// The camera of SPEC §3: OpenGL perspective, right-handed, looking down its -Z.
+enum class Projection { kPerspective, kOrthographic };
+
+// The camera of SPEC §3: right-handed, looking down its -Z, OpenGL's perspective or orthographic
+// projection.
 struct Camera {
   Vec3 position{0, 0, 5};
   Vec3 look_at{0, 0, 0};
   Vec3 up{0, 1, 0};
-  float fov_y_degrees = 60;
+  Projection projection = Projection::kPerspective;
+  float fov_y_degrees = 60;  // perspective
+  float ortho_height = 2;    // orthographic: the visible height, in scene units
   float near_plane = 0.1f;
   float far_plane = 100;
+  // Set for bare models (SPEC §2): every frame fits near and far to the scene's bounds as this
+  // camera sees them, so that moving the camera never clips the model away; near_plane and
+  // far_plane are then ignored. Giving them (--near, --far) clears it.
+  bool fit_depth_range = false;
+};
+
+// How messages about a camera name its values: the scene file's keys by default; the command
+// line names its flags.
+struct CameraNames {
+  const char* position = "\"position\"";
+  const char* look_at = "\"look_at\"";
+  const char* up = "\"up\"";
+  const char* fov_y = "\"fov_y\"";
+  const char* ortho_height = "\"ortho_height\"";
+  const char* near_plane = "\"near\"";
+  const char* far_plane = "\"far\"";
+};
+
+// Throws InputError for a degenerate camera (SPEC §2: position = look_at, a zero or non-finite
+// vector, fov_y outside (0, 180), ortho_height <= 0, near <= 0 or >= far). An up parallel to the
+// view direction is replaced by the world axis least aligned with it; the warning saying so is
+// returned (empty when the camera was fine).
+std::string check_camera(Camera& camera, const CameraNames& names = {});
+
+// Where Scene::frame puts the camera: on a sphere about the centre of the scene's bounds.
+struct Orbit {
+  float azimuth_degrees = 0;     // 0 looks down -Z; positive turns counter-clockwise seen from +Y
+  float elevation_degrees = 20;  // above the horizontal plane through the centre
+  float distance = 0;            // from the centre; 0: the nearest that shows the whole scene
 };
 
 enum class TextureFilter { kNearest, kBilinear, kTrilinear, kAnisotropic };
 enum class CullMode { kBack, kFront, kNone };
 enum class ShadowMode { kOff, kMap, kRay };
 enum class Backend { kCpu, kCuda };  // kCuda: the CUDA backend (src/cuda/), where compiled in
+// Lights that move with the camera (SPEC §2), added to the scene's own: studio (a key, a fill
+// and a rim light, and a little ambient), headlight (one light from the eye), none. Bare models
+// get studio; scene files none.
+enum class LightRig { kStudio, kHeadlight, kNone };
+// An axis of the model's own frame, for LoadOptions::up_axis.
+enum class Axis { kPlusX, kMinusX, kPlusY, kMinusY, kPlusZ, kMinusZ };
 
 // How the command line and scene files spell each value (SPEC §2, §3), in the order of the
 // enum's values: the one table per enum that parsing, error messages, --help and the viewer's
@@ -70,6 +110,18 @@ struct EnumNames<ShadowMode> {
 template <>
 struct EnumNames<Backend> {
   static constexpr std::array<std::string_view, 2> kNames = {"cpu", "cuda"};
+};
+template <>
+struct EnumNames<Projection> {
+  static constexpr std::array<std::string_view, 2> kNames = {"perspective", "orthographic"};
+};
+template <>
+struct EnumNames<LightRig> {
+  static constexpr std::array<std::string_view, 3> kNames = {"studio", "headlight", "none"};
+};
+template <>
+struct EnumNames<Axis> {
+  static constexpr std::array<std::string_view, 6> kNames = {"+X", "-X", "+Y", "-Y", "+Z", "-Z"};
 };
 
 template <typename Enum>
@@ -103,6 +155,9 @@ struct RenderOptions {
   int width = 1280;
   int height = 720;
   Vec3 background{0, 0, 0};  // linear RGB, resolved like every other sample
+  // Where nothing is drawn the picture is see-through: alpha is the share of a pixel's samples
+  // that were covered, and the colour is the covered samples' own (unpremultiplied), SPEC §3.
+  bool transparent_background = false;
   int msaa = 1;              // 1, 2, 4 or 8 samples per pixel (SPEC §4 positions)
   int ssaa = 1;              // N: N×N shaded samples per pixel
   TextureFilter filter = TextureFilter::kTrilinear;
@@ -116,6 +171,7 @@ struct RenderOptions {
   int threads = 0;  // 0 = all cores
   Backend backend = Backend::kCpu;
   float exposure = 1;
+  LightRig light_rig = LightRig::kNone;
   bool keep_linear = false;  // also fill Framebuffer::linear (costs 12 bytes per pixel per frame)
 };
 
@@ -139,6 +195,10 @@ struct Limits {
 struct LoadOptions {
   Limits limits;
   bool strict = false;  // every warning becomes an InputError
+  // Bare models only: the model's up axis, turned onto +Y (Z-up is common in PLY and STL), and
+  // images that replace map_Kd and the normal map of every material (models without an MTL).
+  Axis up_axis = Axis::kPlusY;
+  std::string map_kd, map_normal;
 };
 
 // What `facet info` prints about a scene.
@@ -164,8 +224,9 @@ class SceneData;
 // scene file gave (or their defaults), which the caller may change before rendering.
 class Scene {
  public:
-  // Loads a .json scene or a bare .obj model; a bare model gets a camera framing its bounding
-  // sphere and a default light (SPEC §2). Throws InputError.
+  // Loads a .json scene or a bare model (.obj, .ply, .stl); a bare model gets a camera framing
+  // its bounding sphere that fits its depth range, the studio light rig and no face culling
+  // (SPEC §2). Throws InputError.
   static Scene load(const std::string& path, const LoadOptions& options = {});
   // The built-in demo scene, generated in code (no files needed), under the given limits.
   static Scene demo(const LoadOptions& options = {});
@@ -179,6 +240,10 @@ class Scene {
   RenderOptions& options();
   const RenderOptions& options() const;
   SceneInfo info() const;
+  // Puts the camera on `orbit`, looking at the centre of the scene's bounds with +Y up. A
+  // distance of 0 is the nearest at which the bounding sphere fits the picture's field of view
+  // (perspective) or, for an orthographic camera, sets its height to show the whole sphere.
+  void frame(const Orbit& orbit = {});
   // Throws what Renderer::render would for the camera and options as they stand: InputError
   // for a value out of range or a feature not in this build, LimitError for a frame over the
   // memory limit.
@@ -194,7 +259,7 @@ class Scene {
 struct Framebuffer {
   int width = 0;
   int height = 0;
-  std::vector<uint8_t> rgba8;  // sRGB, alpha 255: width*height*4
+  std::vector<uint8_t> rgba8;  // sRGB; alpha 255 but where the background is transparent
   std::vector<float> depth;    // window depth of the nearest covered sample, 1 where none
   std::vector<float> linear;   // linear RGB before exposure and clamp: width*height*3, filled
                                // only with RenderOptions::keep_linear (else empty)
@@ -209,6 +274,9 @@ struct FrameStats {
   uint64_t triangles_after_clip = 0;  // rasterized, after near/far/guard-band clipping
   int shadow_faces_drawn = 0;         // shadow-map faces drawn this frame (0 when cached)
   int threads = 1;
+  // Pictures that are probably not what was meant (SPEC §2): nothing visible, no light of any
+  // kind. Each "FILE: message", FILE the scene's; the CLI prints them, --strict refuses them.
+  std::vector<std::string> warnings;
 };
 
 class RendererState;

@@ -7,6 +7,7 @@
 #include "facet/facet.h"
 #include "pipeline/frame.h"
 #include "pipeline/simd_targets.h"
+#include "scene/framing.h"
 #include "scene/option_ranges.h"
 #include "scene/scene_loader.h"
 
@@ -43,8 +44,17 @@ const RenderOptions& Scene::options() const {
 }
 
 void Scene::check() const {
-  validate_options(data_->options, data_->limits, data_.get());
-  validate_camera(data_->camera);
+  FrameLighting lighting;
+  check_frame(*data_, data_->camera, data_->options, lighting);
+}
+
+std::string check_camera(Camera& camera, const CameraNames& names) {
+  if (const auto error = camera_error(camera, names)) throw InputError(*error);
+  return fix_parallel_up(camera, names).value_or("");
+}
+
+void Scene::frame(const Orbit& orbit) {
+  frame_scene(*data_, orbit);
 }
 
 SceneInfo Scene::info() const {

@@ -11,6 +11,7 @@
 #include "api/scene_access.h"
 #include "facet/facet.h"
 #include "pipeline/frame_plan.h"
+#include "scene/framing.h"
 
 namespace facet {
 namespace {
@@ -80,7 +81,8 @@ void draw_line(Framebuffer& frame, glm::vec3 p, glm::vec3 q) {
 void draw_wireframe(const Scene& scene, Framebuffer& frame) {
   // The image pass's own matrices; the frame is options.width × options.height (after the SSAA
   // resolve), so pixels map from NDC to that size.
-  const glm::mat4 view_projection = camera_view(scene.camera(), scene.options()).view_projection;
+  const Camera camera = frame_camera(SceneAccess::data(scene), scene.camera());
+  const glm::mat4 view_projection = camera_view(camera, scene.options()).view_projection;
   const float width = float(frame.width), height = float(frame.height);
   auto to_window = [&](const glm::vec4& c) {
     const float inv_w = 1.0f / c.w;

@@ -391,14 +391,14 @@ struct CudaRenderer::Impl {
   float ray_offset = 0.0f;
 
   void upload_scene(const SceneData& s);
-  void upload_frame_constants(const SceneData& s);
+  void upload_frame_constants(const SceneData& s, const FramePlan& plan);
   size_t run_pass(const FrameView& view, PassBuffers& pass, FrameStats* stats);
   size_t scan(PassBuffers& pass, const uint32_t* counts, uint32_t* offsets, size_t n);
-  void draw_shadow_maps(const SceneData& s, const std::vector<ShadowMap>& planned,
-                        const RenderOptions& options, FrameStats& stats);
+  void draw_shadow_maps(const std::vector<ShadowMap>& planned, const RenderOptions& options,
+                        FrameStats& stats);
   void update_bvh(const SceneData& s, const RenderOptions& options);
   ShadingData shading_data(PassBuffers& pass, const FrameView& view, const RenderOptions& o,
-                           const SceneData& s);
+                           const FrameLighting& lighting);
 };
 
 void CudaRenderer::Impl::upload_scene(const SceneData& s) {
@@ -461,9 +461,9 @@ void CudaRenderer::Impl::upload_scene(const SceneData& s) {
 
 // Materials, lights and model matrices may change between frames (the viewer moves lights);
 // they are small, so they travel every frame.
-void CudaRenderer::Impl::upload_frame_constants(const SceneData& s) {
+void CudaRenderer::Impl::upload_frame_constants(const SceneData& s, const FramePlan& plan) {
   scene.materials.upload(s.materials);
-  scene.lights.upload(s.lights);
+  scene.lights.upload(plan.lighting.lights);
   std::vector<ObjectTransform> transforms;
   for (const Object& object : s.objects) transforms.push_back(object_transform(object.model));
   scene.transforms.upload(transforms);
@@ -483,8 +483,9 @@ size_t CudaRenderer::Impl::scan(PassBuffers& pass, const uint32_t* counts, uint3
 }
 
 ShadingData CudaRenderer::Impl::shading_data(PassBuffers& pass, const FrameView& view,
-                                             const RenderOptions& o, const SceneData& s) {
-  ShadingData d = frame_shading_data(s, view, o.filter, o.anisotropy);
+                                             const RenderOptions& o,
+                                             const FrameLighting& lighting) {
+  ShadingData d = frame_shading_data(lighting, view, o.filter, o.anisotropy);
   d.world = pass.world.data();
   d.normal = pass.normal.data();
   d.tangent = pass.tangent.data();
@@ -605,13 +606,13 @@ size_t CudaRenderer::Impl::run_pass(const FrameView& view, PassBuffers& pass, Fr
   return pass.pieces;
 }
 
-void CudaRenderer::Impl::draw_shadow_maps(const SceneData& s, const std::vector<ShadowMap>& planned,
+void CudaRenderer::Impl::draw_shadow_maps(const std::vector<ShadowMap>& planned,
                                           const RenderOptions& options, FrameStats& stats) {
-  shadow_plans.resize(s.lights.size());
-  shadow_faces.resize(s.lights.size());
-  std::vector<ShadowMapView> views(s.lights.size());
+  shadow_plans.resize(planned.size());
+  shadow_faces.resize(planned.size());
+  std::vector<ShadowMapView> views(planned.size());
   const int size = options.shadow_map_size;
-  for (size_t l = 0; l < s.lights.size(); ++l) {
+  for (size_t l = 0; l < planned.size(); ++l) {
     ShadowMap& plan = shadow_plans[l];
     plan = planned[l];
     shadow_faces[l].resize(plan.faces.size());
@@ -619,7 +620,7 @@ void CudaRenderer::Impl::draw_shadow_maps(const SceneData& s, const std::vector<
       ShadowFace& face = plan.faces[f];
       const FrameView view = shadow_face_view(plan, face);
       run_pass(view, shadow_pass, nullptr);
-      const ShadingData alpha = shading_data(shadow_pass, view, options, s);
+      const ShadingData alpha = shading_data(shadow_pass, view, options, FrameLighting{});
       DeviceShadowFace& target = shadow_faces[l][f];
       const size_t tiles = size_t(shadow_pass.tiles_x) * shadow_pass.tiles_y;
       target.depth.resize(tiles * kTilePixels);  // tile after tile, as ShadowFace::depth
@@ -653,8 +654,7 @@ void CudaRenderer::Impl::draw_shadow_maps(const SceneData& s, const std::vector<
 
 void CudaRenderer::Impl::update_bvh(const SceneData& s, const RenderOptions& options) {
   ShadowMapKey key;
-  shadow_map_key(s, options, key);
-  key.lights.clear();  // rays do not depend on the lights, only on the geometry
+  shadow_map_key(s, {}, options, key);  // rays do not depend on the lights, only on the geometry
   if (bvh_valid && key == bvh_key) return;
   std::vector<glm::vec3> world;
   for (const Object& object : s.objects)
@@ -689,11 +689,11 @@ FrameStats CudaRenderer::draw(const SceneData& s, const FramePlan& plan, Framebu
   stats.threads = 1;  // one host thread drives the GPU
   const Clock::time_point frame_start = Clock::now();
   d.upload_scene(s);
-  d.upload_frame_constants(s);
+  d.upload_frame_constants(s, plan);
 
   Clock::time_point t = Clock::now();
   if (plan.draw_shadow_maps)
-    d.draw_shadow_maps(s, plan.shadow_maps, options, stats);
+    d.draw_shadow_maps(plan.shadow_maps, options, stats);
   else if (plan.shadows == ShadowMode::kRay)
     d.update_bvh(s, options);
   stats.shadow_ms = elapsed_ms(t);
@@ -701,7 +701,7 @@ FrameStats CudaRenderer::draw(const SceneData& s, const FramePlan& plan, Framebu
   const FrameView& view = plan.view;
   PassBuffers& pass = d.image_pass;
   d.run_pass(view, pass, &stats);
-  const ShadingData data = d.shading_data(pass, view, options, s);
+  const ShadingData data = d.shading_data(pass, view, options, plan.lighting);
 
   t = Clock::now();
   const size_t samples = size_t(view.width) * view.height * view.samples;
@@ -753,7 +753,7 @@ FrameStats CudaRenderer::draw(const SceneData& s, const FramePlan& plan, Framebu
   d.rgba8.resize(pixels * 4);
   d.out_depth.resize(pixels);
   d.out_linear.resize(options.keep_linear ? pixels * 3 : 0);
-  const ResolveTarget target{d.linear.data(),
+  ResolveTarget target{d.linear.data(),
                              d.depth.data(),
                              view.width,
                              view.samples,
@@ -764,6 +764,7 @@ FrameStats CudaRenderer::draw(const SceneData& s, const FramePlan& plan, Framebu
                              d.rgba8.data(),
                              d.out_depth.data(),
                              options.keep_linear ? d.out_linear.data() : nullptr};
+  target.transparent = options.transparent_background;
   const dim3 block(16, 16), grid(blocks_for(options.width, 16), blocks_for(options.height, 16));
   resolve_kernel<<<grid, block>>>(target, options.height);
   check_launch("resolve kernel");

@@ -85,7 +85,7 @@ FrameStats FrameRenderer::draw(const SceneData& scene, const FramePlan& plan, Fr
     parallel_for((o.height + kTileSize - 1) / kTileSize, plan.threads, [&](int band) {
       const PixelRect rows{0, band * kTileSize, o.width,
                            std::min(o.height, (band + 1) * kTileSize)};
-      run_resolve(grid_linear_, grid_, o.ssaa, o.exposure, rows, out);
+      run_resolve(grid_linear_, grid_, resolve_options(o), rows, out);
     });
     stats.resolve_ms += elapsed_ms(t);
   }
@@ -98,7 +98,7 @@ ShadowSource FrameRenderer::draw_shadows_and_geometry(const SceneData& scene, co
   // The image's vertex, setup and bin stages, on `threads` workers.
   auto run_geometry = [&](int threads) {
     const GeometryTimes times =
-        run_geometry_pass(scene, plan.view, texture_views_, plan.options.filter,
+        run_geometry_pass(scene, plan.lighting, plan.view, texture_views_, plan.options.filter,
                           plan.options.anisotropy, threads, image_);
     stats.vertex_ms = times.vertex_ms;
     stats.setup_ms = times.setup_ms;
@@ -126,6 +126,7 @@ ShadowSource FrameRenderer::draw_shadows_and_geometry(const SceneData& scene, co
     // The BVH is kept while the scene's geometry stays the same (RayShadows::update).
     ray_shadows_.update(scene, plan.threads);
     source.embree = &ray_shadows_;
+    source.lights = plan.lighting.lights.data();
   }
   stats.shadow_ms = elapsed_ms(t);
   // Run beside the shadow maps, the geometry's stages keep their own times, and the shadow stage
@@ -158,7 +159,7 @@ void FrameRenderer::draw_tiles(const FramePlan& plan, const ShadowSource& shadow
     scratch.linear.resize(kTilePixels);
   }
   const BackgroundPixel background =
-      resolve_in_tile ? resolve_background(inputs.background, ssaa, view.samples, options.exposure)
+      resolve_in_tile ? resolve_background(inputs.background, view.samples, resolve_options(options))
                       : BackgroundPixel{};
   order_tiles(bins, drawn_tiles_, tile_order_);
   for (TileScratch& scratch : tile_scratch_)
@@ -194,7 +195,7 @@ void FrameRenderer::draw_tiles(const FramePlan& plan, const ShadowSource& shadow
     run_shade_tile(inputs, view.width, view.height, samples, scratch.linear.data());
     add_since(scratch.shade_ns, since);
     if (resolve_in_tile)
-      run_resolve_tile(samples, scratch.linear.data(), ssaa, options.exposure, background, rect,
+      run_resolve_tile(samples, scratch.linear.data(), resolve_options(options), background, rect,
                        out);
     else
       copy_tile_to_grid(samples, scratch.linear.data(), grid_, grid_linear_);

@@ -11,11 +11,15 @@
 namespace facet {
 
 struct FramePlan {
-  RenderOptions options;       // validated: within SPEC's ranges and this build's abilities
-  FrameView view;              // the image pass (camera_view)
-  glm::vec3 background{0.0f};  // options.background
+  RenderOptions options;  // validated: within SPEC's ranges and this build's abilities
+  Camera camera;          // the scene's, validated, with its fitted depth range (frame_camera)
+  FrameView view;         // the image pass (camera_view)
+  FrameLighting lighting;  // the scene's lights and the rig's, placed for `camera`
+  // options.background, or black where it is transparent: the resolve then divides the covered
+  // samples' colour by their share, and black samples add nothing to it.
+  glm::vec3 background{0.0f};
   int threads = 1;             // workers: options.threads, or every core for 0
-  // Where V_i comes from: options.shadows, but off when the scene has no light.
+  // Where V_i comes from: options.shadows, but off when the frame has no light.
   ShadowMode shadows = ShadowMode::kOff;
   // shadows == kMap and the maps of the backend's last frame were drawn for another key (or
   // options.cache_shadows is off): every face is drawn again this frame.
@@ -23,8 +27,8 @@ struct FramePlan {
   // With draw_shadow_maps, the shadow passes: each light's map with its faces' matrices
   // (plan_shadow_maps), for the backend to draw.
   std::vector<ShadowMap> shadow_maps;
-  // What every backend reports whatever it draws: threads and triangles_in set; the stage
-  // times and counts are the backend's to fill.
+  // What every backend reports whatever it draws: threads, triangles_in and the warnings known
+  // before drawing set; the stage times and counts are the backend's to fill.
   FrameStats stats;
 };
 
@@ -49,9 +53,16 @@ class FrameBackend {
 
 // Checks the options against SPEC's ranges (scene/option_ranges.h) and this build's abilities
 // (throws InputError), and the frame's estimated memory against limits.max_frame_bytes
-// (LimitError), shadow maps included when the scene is given.
+// (LimitError), shadow maps included when the frame's lights are given.
 void validate_options(const RenderOptions& options, const Limits& limits,
-                      const SceneData* scene = nullptr);
+                      const std::vector<Light>* lights = nullptr);
+
+// What Scene::check and FrameBackend::render refuse before drawing: the camera (camera_error),
+// then the options for the lights the frame would have. Returns the frame's camera, its depth
+// range fitted and an up parallel to the view replaced (the warning saying so added to
+// `warnings`, where given).
+Camera check_frame(const SceneData& scene, const Camera& camera, const RenderOptions& options,
+                   FrameLighting& lighting, std::vector<std::string>* warnings = nullptr);
 
 // The view of the image pass: the sample grid (image × ssaa), msaa, cull mode and matrices.
 FrameView camera_view(const Camera& camera, const RenderOptions& options);

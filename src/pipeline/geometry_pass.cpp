@@ -5,7 +5,8 @@
 
 namespace facet {
 
-GeometryTimes run_geometry_pass(const SceneData& scene, const FrameView& view,
+GeometryTimes run_geometry_pass(const SceneData& scene, const FrameLighting& lighting,
+                                const FrameView& view,
                                 const std::vector<TextureView>& textures, TextureFilter filter,
                                 int anisotropy, int threads, GeometryPass& pass) {
   GeometryTimes times;
@@ -19,7 +20,7 @@ GeometryTimes run_geometry_pass(const SceneData& scene, const FrameView& view,
   since = Clock::now();
   run_bin(pass.triangles, pass.setup_chunks.ranges, view, threads, pass.bins);
   times.bin_ms = elapsed_ms(since);
-  pass.shading = make_shading_data(scene, pass.vertices, pass.sources, pass.attributes, textures,
+  pass.shading = make_shading_data(scene, lighting, pass.vertices, pass.sources, pass.attributes, textures,
                                    view, filter, anisotropy);
   return times;
 }

@@ -63,22 +63,27 @@ void put_background(const BackgroundPixel& pixel, size_t o, Framebuffer& out) {
 
 }  // namespace
 
-void run_resolve_tile(const TileSamples& tile, const glm::vec3* linear, int ssaa, float exposure,
+ResolveOptions resolve_options(const RenderOptions& options) {
+  return {options.ssaa, options.exposure, options.transparent_background};
+}
+
+void run_resolve_tile(const TileSamples& tile, const glm::vec3* linear, const ResolveOptions& look,
                       const BackgroundPixel& background, const PixelRect& rect, Framebuffer& out) {
   ResolveTarget target{linear,
                        tile.depth,
                        kTileSize,
                        tile.samples,
-                       ssaa,
+                       look.ssaa,
                        out.width,
-                       exposure,
+                       look.exposure,
                        &srgb_tables(),
                        out.rgba8.data(),
                        out.depth.data(),
                        out.linear.empty() ? nullptr : out.linear.data()};
   target.grid_x0 = tile.x0;
   target.grid_y0 = tile.y0;
-  if (ssaa != 1 || tile.samples != 1) return resolve_rect(target, rect);
+  target.transparent = look.transparent;
+  if (look.ssaa != 1 || tile.samples != 1) return resolve_rect(target, rect);
   // One sample per output pixel: a pixel that sees nothing resolves to the background pixel,
   // which resolve_background computed by resolve_pixel itself.
   for (int y = rect.y0; y < rect.y1; ++y) {
@@ -92,25 +97,31 @@ void run_resolve_tile(const TileSamples& tile, const glm::vec3* linear, int ssaa
   }
 }
 
-void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& visibility, int ssaa,
-                 float exposure, const PixelRect& rect, Framebuffer& out) {
-  resolve_rect({linear.data(), visibility.depth.data(), visibility.width, visibility.samples, ssaa,
-                out.width, exposure, &srgb_tables(), out.rgba8.data(), out.depth.data(),
-                out.linear.empty() ? nullptr : out.linear.data()},
-               rect);
+void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& visibility,
+                 const ResolveOptions& look, const PixelRect& rect, Framebuffer& out) {
+  ResolveTarget target{linear.data(),    visibility.depth.data(),
+                       visibility.width, visibility.samples,
+                       look.ssaa,        out.width,
+                       look.exposure,    &srgb_tables(),
+                       out.rgba8.data(), out.depth.data(),
+                       out.linear.empty() ? nullptr : out.linear.data()};
+  target.transparent = look.transparent;
+  resolve_rect(target, rect);
 }
 
-BackgroundPixel resolve_background(glm::vec3 background, int ssaa, int samples, float exposure) {
+BackgroundPixel resolve_background(glm::vec3 background, int samples, const ResolveOptions& look) {
   // resolve_pixel itself, on one pixel's worth of background samples, so that a tile no
   // triangle touches gets exactly the bytes the full resolve would write. A grid width of 0
   // makes every row of the ssaa×ssaa block read the same ssaa samples.
   glm::vec3 linear[kTileSize];
   float depth[kTileSize * 8];
-  std::fill_n(linear, ssaa, background);
-  std::fill_n(depth, ssaa * samples, 1.0f);
+  std::fill_n(linear, look.ssaa, background);
+  std::fill_n(depth, look.ssaa * samples, 1.0f);
   BackgroundPixel pixel;
-  const ResolveTarget target{linear,   depth,          0,           samples,      ssaa,        1,
-                             exposure, &srgb_tables(), pixel.rgba8, &pixel.depth, pixel.linear};
+  ResolveTarget target{linear,      depth,         0,           samples,
+                       look.ssaa,   1,             look.exposure, &srgb_tables(),
+                       pixel.rgba8, &pixel.depth, pixel.linear};
+  target.transparent = look.transparent;
   resolve_pixel(target, 0, 0);
   return pixel;
 }

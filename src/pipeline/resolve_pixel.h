@@ -2,6 +2,9 @@
 // the CUDA backend (core/hd.h): averages the pixel's ssaa×ssaa block of shaded colours in linear
 // space, applies exposure, clamps to [0,1] and encodes with the exact sRGB transfer function,
 // rounded to 8 bits; its depth is the nearest covered sample of the block, 1 where none is.
+// Over a transparent background (SPEC §3) its alpha is the share of covered samples, and its
+// colour theirs alone: the block's average, whose background samples are black, divided by
+// that share.
 #pragma once
 
 #include <cstdint>
@@ -46,12 +49,14 @@ struct ResolveTarget {
   float* depth;       // 1 per output pixel
   float* linear_out;  // 3 per output pixel, or null
   int grid_x0 = 0, grid_y0 = 0;
+  bool transparent = false;
 };
 
 FACET_HD inline void resolve_pixel(const ResolveTarget& r, int x, int y) {
   const int samples = r.samples, ssaa = r.ssaa;
   glm::vec3 sum(0.0f);
   float nearest = 1.0f;
+  int covered = 0;  // samples with depth < 1: depth is cleared to 1 and tested LESS
   for (int sy = 0; sy < ssaa; ++sy) {
     for (int sx = 0; sx < ssaa; ++sx) {
       const size_t p =
@@ -60,11 +65,19 @@ FACET_HD inline void resolve_pixel(const ResolveTarget& r, int x, int y) {
       for (int s = 0; s < samples; ++s) {
         const float d = r.depth_in[p * samples + s];
         nearest = d < nearest ? d : nearest;
+        covered += d < 1.0f ? 1 : 0;
       }
     }
   }
   // ssaa = 1 divides by 1: the colour passes unchanged.
-  const glm::vec3 colour = ssaa == 1 ? sum : sum * (1.0f / float(ssaa * ssaa));
+  glm::vec3 colour = ssaa == 1 ? sum : sum * (1.0f / float(ssaa * ssaa));
+  uint8_t alpha = 255;
+  if (r.transparent) {
+    const int all = ssaa * ssaa * samples;
+    // A fully covered pixel divides by exactly 1: its colour is the opaque picture's.
+    colour = covered == 0 ? glm::vec3(0.0f) : colour / (float(covered) / float(all));
+    alpha = uint8_t((covered * 510 + all) / (2 * all));  // covered/all · 255, rounded
+  }
   const size_t o = size_t(y) * r.width + x;
   if (r.linear_out) {
     r.linear_out[o * 3 + 0] = colour.r;
@@ -74,7 +87,7 @@ FACET_HD inline void resolve_pixel(const ResolveTarget& r, int x, int y) {
   r.rgba8[o * 4 + 0] = srgb_encode(*r.srgb, colour.r * r.exposure);
   r.rgba8[o * 4 + 1] = srgb_encode(*r.srgb, colour.g * r.exposure);
   r.rgba8[o * 4 + 2] = srgb_encode(*r.srgb, colour.b * r.exposure);
-  r.rgba8[o * 4 + 3] = 255;
+  r.rgba8[o * 4 + 3] = alpha;
   r.depth[o] = nearest;
 }
 

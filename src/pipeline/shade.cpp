@@ -12,23 +12,24 @@
 
 namespace facet {
 
-ShadingData frame_shading_data(const SceneData& scene, const FrameView& view, TextureFilter filter,
-                               int anisotropy) {
+ShadingData frame_shading_data(const FrameLighting& lighting, const FrameView& view,
+                               TextureFilter filter, int anisotropy) {
   ShadingData d;
-  d.light_count = int(scene.lights.size());
-  d.ambient = scene.ambient;
+  d.light_count = int(lighting.lights.size());
+  d.ambient = lighting.ambient;
   d.eye = view.eye;
   d.filter = filter;
   d.anisotropy = anisotropy;
   return d;
 }
 
-ShadingData make_shading_data(const SceneData& scene, const VertexBuffer& vertices,
+ShadingData make_shading_data(const SceneData& scene, const FrameLighting& lighting,
+                              const VertexBuffer& vertices,
                               const std::vector<SourceTriangle>& sources,
                               const std::vector<TriangleAttributes>& attributes,
                               const std::vector<TextureView>& views, const FrameView& view,
                               TextureFilter filter, int anisotropy) {
-  ShadingData d = frame_shading_data(scene, view, filter, anisotropy);
+  ShadingData d = frame_shading_data(lighting, view, filter, anisotropy);
   d.world = vertices.world.data();
   d.normal = vertices.normal.data();
   d.tangent = vertices.tangent.data();
@@ -38,13 +39,13 @@ ShadingData make_shading_data(const SceneData& scene, const VertexBuffer& vertic
   d.attributes = attributes.data();
   d.materials = scene.materials.data();
   d.textures = views.data();
-  d.lights = scene.lights.data();
+  d.lights = lighting.lights.data();
   return d;
 }
 
 float cpu_shadow_visibility(const ShadowSource& source, int light, glm::vec3 p, glm::vec3 n) {
   return shadow_source_visibility(source, light, p, n, [&source](int l, glm::vec3 q, glm::vec3 m) {
-    return source.embree->visibility(size_t(l), q, m);
+    return source.embree->visibility(source.lights[l], q, m);
   });
 }
 

@@ -36,7 +36,8 @@ constexpr size_t kFacesAtOnceTriangles = 16384;
 // The stages before the raster, for one face: into `work`, with `threads` workers.
 void prepare_face(const SceneData& scene, const RenderOptions& options, const ShadowMap& map,
                   ShadowFace& face, int threads, ShadowWork& shared, GeometryPass& work) {
-  run_geometry_pass(scene, shadow_face_view(map, face), shared.texture_views, options.filter,
+  static const FrameLighting unlit;  // depth only
+  run_geometry_pass(scene, unlit, shadow_face_view(map, face), shared.texture_views, options.filter,
                     options.anisotropy, threads, work);
   // Drawn straight into the face's own storage (kept from the last frame), tile by tile; only
   // tiles that some triangle touches are cleared and drawn (ShadowFace::tile_drawn).
@@ -142,7 +143,8 @@ bool run_shadow_maps(const SceneData& scene, const std::vector<ShadowMap>& plann
   return false;
 }
 
-void shadow_map_key(const SceneData& scene, const RenderOptions& options, ShadowMapKey& key) {
+void shadow_map_key(const SceneData& scene, const std::vector<Light>& lights,
+                    const RenderOptions& options, ShadowMapKey& key) {
   key.lights.clear();
   key.objects.clear();
   key.geometry.clear();
@@ -150,7 +152,7 @@ void shadow_map_key(const SceneData& scene, const RenderOptions& options, Shadow
   key.size = options.shadow_map_size;
   key.filter = options.filter;
   key.anisotropy = options.anisotropy;
-  for (const Light& light : scene.lights)
+  for (const Light& light : lights)
     key.lights.insert(key.lights.end(),
                       {float(light.type), light.position.x, light.position.y, light.position.z,
                        light.direction.x, light.direction.y, light.direction.z, light.cos_outer});

@@ -47,7 +47,8 @@ struct ShadowMapKey {
   std::vector<const void*> geometry;
   bool operator==(const ShadowMapKey&) const = default;
 };
-// Into `key`, reusing its storage.
-void shadow_map_key(const SceneData& scene, const RenderOptions& options, ShadowMapKey& key);
+// Into `key`, reusing its storage: for `scene` lit by `lights` (the frame's).
+void shadow_map_key(const SceneData& scene, const std::vector<Light>& lights,
+                    const RenderOptions& options, ShadowMapKey& key);
 
 }  // namespace facet

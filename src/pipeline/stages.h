@@ -8,6 +8,7 @@
 #include "pipeline/setup_triangle.h"
 #include "pipeline/shade_pixel.h"
 #include "pipeline/vertex_transform.h"
+#include "scene/light_rig.h"
 #include "scene/scene.h"
 #include "shading/shadow_source.h"
 
@@ -101,17 +102,20 @@ struct GeometryTimes {
   SetupCounts counts;
 };
 // vertex → setup → bin of `view` on `threads` workers into `pass`, and its ShadingData over
-// `textures` (make_texture_views of the scene's), sampled with `filter` and `anisotropy`.
-GeometryTimes run_geometry_pass(const SceneData& scene, const FrameView& view,
+// `textures` (make_texture_views of the scene's), sampled with `filter` and `anisotropy`, lit by
+// `lighting` (the frame's; a shadow pass, which shades nothing, gives none).
+GeometryTimes run_geometry_pass(const SceneData& scene, const FrameLighting& lighting,
+                                const FrameView& view,
                                 const std::vector<TextureView>& textures, TextureFilter filter,
                                 int anisotropy, int threads, GeometryPass& pass);
 
 // shade.cpp: what a pass's ShadingData holds besides its arrays (lights, ambient, eye and
 // sampling), the same on both backends, whose arrays are their own; and the CPU's, over the
 // pass's vertex and setup outputs and the views of the scene's textures (make_texture_views).
-ShadingData frame_shading_data(const SceneData& scene, const FrameView& view, TextureFilter filter,
-                               int anisotropy);
-ShadingData make_shading_data(const SceneData& scene, const VertexBuffer& vertices,
+ShadingData frame_shading_data(const FrameLighting& lighting, const FrameView& view,
+                               TextureFilter filter, int anisotropy);
+ShadingData make_shading_data(const SceneData& scene, const FrameLighting& lighting,
+                              const VertexBuffer& vertices,
                               const std::vector<SourceTriangle>& sources,
                               const std::vector<TriangleAttributes>& attributes,
                               const std::vector<TextureView>& views, const FrameView& view,
@@ -155,15 +159,22 @@ struct BackgroundPixel {
   float depth;
   float linear[3];
 };
+// What a resolve does to a pixel's samples besides averaging them (resolve_pixel.h).
+struct ResolveOptions {
+  int ssaa = 1;
+  float exposure = 1.0f;
+  bool transparent = false;  // the background is see-through (RenderOptions)
+};
+ResolveOptions resolve_options(const RenderOptions& options);
 // ssaa must divide kTileSize, and samples be at most 8.
-BackgroundPixel resolve_background(glm::vec3 background, int ssaa, int samples, float exposure);
+BackgroundPixel resolve_background(glm::vec3 background, int samples, const ResolveOptions& look);
 void fill_background(const BackgroundPixel& pixel, const PixelRect& rect, Framebuffer& out);
 // The resolve of the output pixels of one tile, from its samples and shaded colours (ssaa must
 // divide kTileSize; `background` is resolve_background's pixel), and of any rectangle, from the
 // whole sample grid's.
-void run_resolve_tile(const TileSamples& tile, const glm::vec3* linear, int ssaa, float exposure,
+void run_resolve_tile(const TileSamples& tile, const glm::vec3* linear, const ResolveOptions& look,
                       const BackgroundPixel& background, const PixelRect& rect, Framebuffer& out);
-void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& visibility, int ssaa,
-                 float exposure, const PixelRect& rect, Framebuffer& out);
+void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& visibility,
+                 const ResolveOptions& look, const PixelRect& rect, Framebuffer& out);
 
 }  // namespace facet

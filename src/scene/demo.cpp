@@ -11,6 +11,7 @@ namespace facet {
 std::unique_ptr<SceneData> make_demo_scene(const LoadOptions& options) {
   auto scene = std::make_unique<SceneData>();
   scene->limits = options.limits;
+  scene->source = "demo";
   scene->camera.position = {0.0f, 2.4f, 6.5f};
   scene->camera.look_at = {0.0f, 0.6f, 0.0f};
   scene->camera.fov_y_degrees = 50.0f;

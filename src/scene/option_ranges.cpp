@@ -85,11 +85,6 @@ std::optional<std::string> sample_count_error(int msaa, int ssaa, const Limits& 
                      limits.max_samples_per_pixel);
 }
 
-std::optional<std::string> depth_range_error(float near_plane, float far_plane) {
-  if (far_plane > near_plane) return std::nullopt;
-  return fmt::format("\"{}\" must be greater than \"{}\"", kFarPlane.name, kNearPlane.name);
-}
-
 void validate_option_ranges(const RenderOptions& o, const Limits& limits) {
   check(image_width_range(limits), o.width);
   check(image_height_range(limits), o.height);
@@ -106,14 +101,61 @@ void validate_option_ranges(const RenderOptions& o, const Limits& limits) {
   check(kExposure, o.exposure);
 }
 
-void validate_camera(const Camera& c) {
-  for (const auto& [name, vector] : {std::pair{"position", &c.position},
-                                     std::pair{"look_at", &c.look_at}, std::pair{"up", &c.up}})
-    for (float component : *vector) check({name, kFinite}, component);
-  check(kFovY, c.fov_y_degrees);
-  check(kNearPlane, c.near_plane);
-  check(kFarPlane, c.far_plane);
-  if (const auto error = depth_range_error(c.near_plane, c.far_plane)) throw InputError(*error);
+std::optional<std::string> camera_error(const Camera& c, const CameraNames& names) {
+  for (const auto& [name, vector] :
+       {std::pair{names.position, &c.position}, std::pair{names.look_at, &c.look_at},
+        std::pair{names.up, &c.up}})
+    for (float component : *vector)
+      if (!kFinite.contains(component)) return fmt::format("{} must be finite", name);
+  if (c.position == c.look_at)
+    return fmt::format("{} and {} are the same point: the camera looks nowhere", names.position,
+                       names.look_at);
+  if (c.up == Vec3{0, 0, 0}) return fmt::format("{} must not be zero", names.up);
+  const auto outside = [](const char* name, const ValueRange& range) {
+    return fmt::format("{} must be {}", name, range.describe());
+  };
+  if (c.projection == Projection::kPerspective && !kFovY.range.contains(c.fov_y_degrees))
+    return outside(names.fov_y, kFovY.range);
+  if (c.projection == Projection::kOrthographic && !kOrthoHeight.range.contains(c.ortho_height))
+    return outside(names.ortho_height, kOrthoHeight.range);
+  if (c.fit_depth_range) return std::nullopt;
+  if (!kNearPlane.range.contains(c.near_plane)) return outside(names.near_plane, kNearPlane.range);
+  if (!kFarPlane.range.contains(c.far_plane)) return outside(names.far_plane, kFarPlane.range);
+  if (!(c.far_plane > c.near_plane))
+    return fmt::format("{} must be greater than {}", names.far_plane, names.near_plane);
+  return std::nullopt;
+}
+
+void validate_camera(const Camera& camera) {
+  if (const auto error = camera_error(camera)) throw InputError(*error);
+}
+
+std::optional<std::string> fix_parallel_up(Camera& c, const CameraNames& names) {
+  // In double: the test must not call a nearly-parallel up fine because of float rounding.
+  const auto d = [](const Vec3& v) { return std::array<double, 3>{v[0], v[1], v[2]}; };
+  const auto position = d(c.position), look_at = d(c.look_at), up = d(c.up);
+  std::array<double, 3> view;
+  for (int i = 0; i < 3; ++i) view[i] = look_at[i] - position[i];
+  const auto dot = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  };
+  const std::array<double, 3> cross = {view[1] * up[2] - view[2] * up[1],
+                                       view[2] * up[0] - view[0] * up[2],
+                                       view[0] * up[1] - view[1] * up[0]};
+  const double lengths = std::sqrt(dot(view, view) * dot(up, up));
+  // The sine of the angle between them: below 1e-6, lookAt's float basis is mostly rounding
+  // (its components carry errors of about 6e-8 each). A camera 1 mm off the vertical 8 m up
+  // is still well defined.
+  if (std::sqrt(dot(cross, cross)) >= 1e-6 * lengths) return std::nullopt;
+  const double cosine = dot(view, up);
+  int axis = 2;
+  for (int candidate : {0, 1})
+    if (std::abs(view[candidate]) < std::abs(view[axis])) axis = candidate;
+  const Vec3 old_up = c.up;
+  c.up = {0, 0, 0};
+  c.up[axis] = cosine > 0 ? 1.0f : -1.0f;
+  return fmt::format("{} ({}, {}, {}) is parallel to the view direction; using ({}, {}, {})",
+                     names.up, old_up[0], old_up[1], old_up[2], c.up[0], c.up[1], c.up[2]);
 }
 
 }  // namespace facet

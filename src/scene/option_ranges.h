@@ -59,13 +59,22 @@ NamedRange ssaa_range(const Limits& limits);
 
 // Values in range on their own that do not go together: the complaint, or nullopt when they do.
 std::optional<std::string> sample_count_error(int msaa, int ssaa, const Limits& limits);
-std::optional<std::string> depth_range_error(float near_plane, float far_plane);
 
 // Throw InputError with the message of the first value out of range, the same as the scene
 // loader gives for it (without its file and line).
 void validate_option_ranges(const RenderOptions& options, const Limits& limits);
-// Throws InputError unless position, look_at and up are finite, 0 < fov_y < 180 and
-// 0 < near < far < inf (a degenerate view direction only draws nothing).
+constexpr NamedRange kOrthoHeight{"ortho_height", {ValueRange::kOpen, 0, kUnbounded}};
+
+// What makes the camera degenerate (SPEC §2), or nullopt: a value not finite, position equal to
+// look_at, a zero up, fov_y outside (0, 180), ortho_height <= 0, or near <= 0 or >= far (near
+// and far only where the camera does not fit them itself).
+std::optional<std::string> camera_error(const Camera& camera, const CameraNames& names = {});
+// Throws InputError with camera_error's message.
 void validate_camera(const Camera& camera);
+// An up parallel to the view direction leaves the picture's rotation undefined: it is replaced
+// by the world axis least aligned with the view (ties: Z, then X, then Y), with the sign of
+// up·view: looking straight down with up +Y gives up -Z, +X to the right as on a map. Returns the warning to give, or nullopt when the up
+// was fine. The camera must have passed camera_error.
+std::optional<std::string> fix_parallel_up(Camera& camera, const CameraNames& names = {});
 
 }  // namespace facet

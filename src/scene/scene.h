@@ -98,6 +98,7 @@ class SceneData {
   std::vector<Texture> textures;
   Limits limits;                      // the limits it was loaded under; frames obey them too
   std::vector<std::string> warnings;  // everything the loaders warned about
+  std::string source;                 // the scene file or model it came from, for messages
   int mesh_files = 0;                 // distinct model files loaded
 
   uint64_t triangle_count() const;

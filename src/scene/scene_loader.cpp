@@ -11,6 +11,7 @@
 #include "io/image_io.h"
 #include "scene/json_reader.h"
 #include "scene/option_ranges.h"
+#include "scene/framing.h"
 #include "scene/primitives.h"
 
 namespace facet {
@@ -136,16 +137,21 @@ constexpr ValueRange kNonNegative{ValueRange::kClosed, 0, 1e30};
 constexpr ValueRange kSpotAngle{ValueRange::kClosed, 0, 90};
 constexpr ValueRange kGridSize{ValueRange::kIntegers, 3, 4096};
 
-void read_camera(const SceneFileReader& r, const JsonNode& node, Camera& camera) {
-  r.expect_keys(node, "\"camera\"", {"position", "look_at", "up", "fov_y", "near", "far"});
+void read_camera(const SceneFileReader& r, const JsonNode& node, Camera& camera,
+                 Diagnostics& diagnostics) {
+  r.expect_keys(node, "\"camera\"",
+                {"position", "look_at", "up", "projection", "fov_y", "ortho_height", "near", "far"});
   camera.position = to_vec3_array(r.vec3(node, "position", to_glm_vec3(camera.position)));
   camera.look_at = to_vec3_array(r.vec3(node, "look_at", to_glm_vec3(camera.look_at)));
   camera.up = to_vec3_array(r.vec3(node, "up", to_glm_vec3(camera.up)));
+  camera.projection = r.choice(node, "projection", camera.projection);
   camera.fov_y_degrees = r.ranged(node, kFovY, camera.fov_y_degrees);
+  camera.ortho_height = r.ranged(node, kOrthoHeight, camera.ortho_height);
   camera.near_plane = r.ranged(node, kNearPlane, camera.near_plane);
   camera.far_plane = r.ranged(node, kFarPlane, camera.far_plane);
-  if (const auto error = depth_range_error(camera.near_plane, camera.far_plane))
-    r.fail(node, *error);
+  if (const auto error = camera_error(camera)) r.fail(node, *error);
+  if (const auto warning = fix_parallel_up(camera))
+    diagnostics.warn(r.file(), node.line, *warning);
 }
 
 void read_image(const SceneFileReader& r, const JsonNode& node, RenderOptions& options,
@@ -153,7 +159,15 @@ void read_image(const SceneFileReader& r, const JsonNode& node, RenderOptions& o
   r.expect_keys(node, "\"image\"", {"width", "height", "background"});
   options.width = r.ranged(node, image_width_range(limits), options.width);
   options.height = r.ranged(node, image_height_range(limits), options.height);
-  options.background = to_vec3_array(r.vec3(node, "background", glm::vec3(0.0f)));
+  const JsonNode* background = SceneFileReader::find(node, "background");
+  if (background && background->kind == Kind::kString) {
+    if (background->string != "transparent")
+      r.fail(*background, "\"background\" must be [r, g, b] or \"transparent\", not \"" +
+                              background->string + "\"");
+    options.transparent_background = true;
+  } else {
+    options.background = to_vec3_array(r.vec3(node, "background", glm::vec3(0.0f)));
+  }
 }
 
 void read_render(const SceneFileReader& r, const JsonNode& node, RenderOptions& options,
@@ -358,17 +372,23 @@ std::unique_ptr<SceneData> load_scene_file(const std::string& path, const LoadOp
 
 std::unique_ptr<SceneData> load_scene_text(const std::string& text, const std::string& path,
                                            const LoadOptions& options) {
+  if (options.up_axis != Axis::kPlusY || !options.map_kd.empty() || !options.map_normal.empty())
+    throw InputError(path, 0,
+                     "--up-axis, --map-kd and --map-normal apply to bare models; a scene file "
+                     "rotates its objects and gives their materials' maps itself");
   JsonNode root = parse_json(text, path);
   SceneFileReader r(path);
   r.expect_keys(root, "the scene", {"camera", "image", "render", "ambient", "lights", "objects"});
 
   auto scene = std::make_unique<SceneData>();
   scene->limits = options.limits;
+  scene->source = path;
   Diagnostics diagnostics(options.strict);
   SceneBuilder builder(*scene, options, diagnostics);
   std::string folder = std::filesystem::path(path).parent_path().string();
 
-  if (auto* node = SceneFileReader::find(root, "camera")) read_camera(r, *node, scene->camera);
+  if (auto* node = SceneFileReader::find(root, "camera"))
+    read_camera(r, *node, scene->camera, diagnostics);
   if (auto* node = SceneFileReader::find(root, "image"))
     read_image(r, *node, scene->options, options.limits);
   if (auto* node = SceneFileReader::find(root, "render"))
@@ -394,52 +414,41 @@ std::unique_ptr<SceneData> load_scene_text(const std::string& text, const std::s
 std::unique_ptr<SceneData> load_bare_model(const std::string& path, const LoadOptions& options) {
   auto scene = std::make_unique<SceneData>();
   scene->limits = options.limits;
+  scene->source = path;
   Diagnostics diagnostics(options.strict);
   SceneBuilder builder(*scene, options, diagnostics);
   const SceneBuilder::LoadedModel& model = builder.model(path, NormalsMode::kFile);
+  if (model.geometry->indices.empty())
+    throw InputError(path, 0,
+                     fmt::format("no faces: nothing to render ({} vertices)",
+                                 model.geometry->positions.size()));
   Object object;
   object.geometry = model.geometry;
+  object.model = up_axis_rotation(options.up_axis);
   scene->materials.push_back(builder.from_mtl(nullptr));
-  object.materials.push_back(0);
-  for (const ObjMaterial& mtl : model.materials) {
-    scene->materials.push_back(builder.from_mtl(&mtl));
-    object.materials.push_back(int(scene->materials.size()) - 1);
+  for (const ObjMaterial& mtl : model.materials) scene->materials.push_back(builder.from_mtl(&mtl));
+  // --map-kd and --map-normal: the textures of a model that has no MTL (tinyrenderer's).
+  const int map_kd = options.map_kd.empty() ? -1 : builder.texture(options.map_kd, true);
+  const int map_normal =
+      options.map_normal.empty() ? -1 : builder.texture(options.map_normal, false);
+  for (size_t slot = 0; slot < scene->materials.size(); ++slot) {
+    Material& material = scene->materials[slot];
+    if (map_kd >= 0) material.map_kd = map_kd;
+    if (map_normal >= 0) material.map_normal = map_normal;
+    object.materials.push_back(int(slot));
   }
   scene->objects.push_back(std::move(object));
   check_triangle_limit(scene->triangle_count(), path, options.limits);
 
-  // A default light: a key light from above the camera's left shoulder, and a little ambient,
-  // so an unknown model reads well without a scene file.
+  // SPEC §2: lit from wherever it is seen, both sides of every face drawn (a scan or an open
+  // mesh has no inside to hide), framed whatever the camera does.
   scene->options.background = {0.05f, 0.05f, 0.06f};
-  scene->ambient = glm::vec3(0.04f);
-  Light key;
-  key.type = LightType::kDirectional;
-  key.direction = glm::normalize(glm::vec3(0.4f, -0.8f, -0.6f));
-  key.irradiance = 3.0f;
-  scene->lights.push_back(key);
-  frame_scene(*scene);
+  scene->options.light_rig = LightRig::kStudio;
+  scene->options.cull = CullMode::kNone;
+  scene->camera.fit_depth_range = true;
+  frame_scene(*scene, Orbit{});
   scene->warnings = diagnostics.warnings();
   return scene;
-}
-
-void frame_scene(SceneData& scene) {
-  glm::vec3 lo, hi;
-  scene.world_bounds(lo, hi);
-  glm::vec3 centre = 0.5f * (lo + hi);
-  float radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
-  float half_fov = glm::radians(scene.camera.fov_y_degrees) * 0.5f;
-  // The sphere fits when it fits the narrower of the two fields of view; assume the image is at
-  // most square, so a later --size of any landscape shape still shows all of it.
-  float aspect = std::min(1.0f, float(scene.options.width) / float(scene.options.height));
-  float half_fov_min = std::min(half_fov, std::atan(std::tan(half_fov) * aspect));
-  float distance = radius / std::sin(half_fov_min) * 1.05f;
-  glm::vec3 view_direction = glm::normalize(glm::vec3(0.0f, 0.35f, 1.0f));
-  glm::vec3 eye = centre + view_direction * distance;
-  scene.camera.position = to_vec3_array(eye);
-  scene.camera.look_at = to_vec3_array(centre);
-  scene.camera.up = {0, 1, 0};
-  scene.camera.near_plane = std::max(distance - radius * 1.5f, distance * 0.01f);
-  scene.camera.far_plane = distance + radius * 1.5f;
 }
 
 }  // namespace facet

@@ -1,5 +1,5 @@
 // Builds a SceneData: from a scene file (SPEC §3, every key checked, errors with their line),
-// from a bare model (framed by an automatic camera and lit by a default light, SPEC §2), or
+// from a bare model (framed by an automatic camera and lit by the studio light rig, SPEC §2), or
 // from code (demo.cpp). Textures are decoded once per (file, colour space) and shared.
 #pragma once
 
@@ -27,9 +27,6 @@ std::unique_ptr<SceneData> make_demo_scene(const LoadOptions& options);
 // Throws LimitError when a scene of `triangles` is over limits.max_triangles.
 void check_triangle_limit(uint64_t triangles, const std::string& file, const Limits& limits);
 
-// Places the camera outside the bounding sphere of everything, looking at its centre from the
-// front and a little above, and sets near/far to enclose it.
-void frame_scene(SceneData& scene);
 
 // Adds textures and materials to a SceneData under construction, decoding each image once.
 class SceneBuilder {

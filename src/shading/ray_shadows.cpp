@@ -170,10 +170,10 @@ bool RayShadows::update(const SceneData& scene, int threads) {
   return true;
 }
 
-float RayShadows::visibility(size_t light_index, glm::vec3 p, glm::vec3 n) const {
+float RayShadows::visibility(const Light& light, glm::vec3 p, glm::vec3 n) const {
   const Impl& d = *impl_;
   ShadowRay shadow;
-  if (!shadow_ray(d.scene->lights[light_index], p, n, d.offset, shadow)) return 1.0f;
+  if (!shadow_ray(light, p, n, d.offset, shadow)) return 1.0f;
   const glm::vec3 origin = shadow.origin, direction = shadow.direction;
   // Embree asserts that a ray's origin and direction lie within ±1.844e18 (FLT_LARGE in its
   // rtcore_ray.h), NaN excluded; a point out there (a huge or broken coordinate in a model)

@@ -36,7 +36,7 @@ class RayShadows {
 
   // 1 when nothing lies between p (lifted off the surface along its normal n) and the light,
   // else 0. Thread-safe once update() returned.
-  float visibility(size_t light, glm::vec3 p, glm::vec3 n) const;
+  float visibility(const Light& light, glm::vec3 p, glm::vec3 n) const;
 
   // The distance the ray's origin is lifted along n: scaled to the scene (see ray_shadows.cpp).
   float origin_offset() const;

@@ -66,12 +66,12 @@ void plan_shadow_map(const Light& light, int size, glm::vec3 lo, glm::vec3 hi, S
   for (int f = 0; f < 6; ++f) aim_face(map.faces[f], light.position, forwards[f], ups[f], proj);
 }
 
-void plan_shadow_maps(const SceneData& scene, int size, std::vector<ShadowMap>& maps) {
+void plan_shadow_maps(const SceneData& scene, const std::vector<Light>& lights, int size,
+                      std::vector<ShadowMap>& maps) {
   glm::vec3 lo, hi;
   scene.world_bounds(lo, hi);
-  maps.resize(scene.lights.size());
-  for (size_t l = 0; l < scene.lights.size(); ++l)
-    plan_shadow_map(scene.lights[l], size, lo, hi, maps[l]);
+  maps.resize(lights.size());
+  for (size_t l = 0; l < lights.size(); ++l) plan_shadow_map(lights[l], size, lo, hi, maps[l]);
 }
 
 void adopt_shadow_plan(const ShadowMap& planned, ShadowMap& map) {

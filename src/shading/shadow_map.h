@@ -66,9 +66,10 @@ struct ShadowMapView {
 };
 ShadowMapView shadow_map_view(const ShadowMap& map);
 
-// A frame's shadow passes: every light's map planned (plan_shadow_map) over the scene's world
-// bounds, into `maps`, one per light, whose faces keep their storage.
-void plan_shadow_maps(const SceneData& scene, int size, std::vector<ShadowMap>& maps);
+// A frame's shadow passes: the map of each of `lights` (the frame's) planned (plan_shadow_map)
+// over the scene's world bounds, into `maps`, one per light, whose faces keep their storage.
+void plan_shadow_maps(const SceneData& scene, const std::vector<Light>& lights, int size,
+                      std::vector<ShadowMap>& maps);
 // `map` takes the planned map's light and faces (matrices and axes), and keeps its own depth
 // storage, which a backend draws into.
 void adopt_shadow_plan(const ShadowMap& planned, ShadowMap& map);

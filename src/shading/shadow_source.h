@@ -29,6 +29,7 @@ struct ShadowSource {
   ShadowMode mode = ShadowMode::kOff;   // kOff: every V_i is 1
   const ShadowMapView* maps = nullptr;  // kMap: one view per light
   const RayShadows* embree = nullptr;   // kRay on the CPU
+  const Light* lights = nullptr;        // kRay on the CPU: the frame's lights
   BvhShadows bvh;                       // kRay on CUDA
 };
 

@@ -290,9 +290,12 @@ TEST_F(CliTest, OutOfRangeFlagAndSceneKeySayTheSame) {
                          {"--fov", "fov_y", "180", "in (0, 180)"}}) {
     SCOPED_TRACE(c.key);
     const std::string message = std::string("\"") + c.key + "\" must be " + c.expected + "\n";
+    // A camera value is named by the flag that gave it (SPEC §2's degenerate cameras).
+    const bool camera = std::string(c.key) == "fov_y";
     expect_input_error({"render", "demo", "-o", "out.png", "--size", "8x8", c.flag, c.value},
-                       "error: " + message);
-    const std::string block = std::string(c.key) == "fov_y" ? "camera" : "render";
+                       "error: " + (camera ? std::string(c.flag) + " must be " + c.expected + "\n"
+                                           : message));
+    const std::string block = camera ? "camera" : "render";
     write("scene.json",
           "{\n  \"" + block + "\": {\n    \"" + c.key + "\": " + c.value + "\n  }\n}\n");
     expect_input_error({"render", "scene.json", "-o", "out.png"},

@@ -549,7 +549,8 @@ TEST(Hostile, SandboxLetsEverythingInsideThrough) {
   fs::create_directory_symlink("models", dir / "alias");
   write_file(
       dir / "scenes/scene.json",
-      "{\"image\": {\"width\": 16, \"height\": 16}, \"objects\": [{\"mesh\": \"../alias/m.obj\"},"
+      "{\"image\": {\"width\": 16, \"height\": 16}, \"ambient\": [1, 1, 1],"
+      " \"objects\": [{\"mesh\": \"../alias/m.obj\"},"
       " {\"primitive\": \"cube\", \"material\": {\"map_kd\": \"../textures/t.png\"}}]}");
   const facet::test::RunResult r = facet::test::run_facet(
       {"render", "scenes/scene.json", "-o", "out.png", "--sandbox", ".", "--strict"}, dir.string(),

@@ -33,6 +33,7 @@ using test::lane_error;
 // The demo scene's image pass at 320 × 180, geometry only.
 struct DemoPass {
   std::unique_ptr<SceneData> scene = make_demo_scene(LoadOptions{});
+  FrameLighting lighting{scene->lights, scene->ambient};
   std::vector<TextureView> textures;
   FrameView view;
   GeometryPass pass;
@@ -43,7 +44,7 @@ struct DemoPass {
     options.msaa = 1;
     view = camera_view(scene->camera, options);
     make_texture_views(scene->textures, textures);
-    run_geometry_pass(*scene, view, textures, TextureFilter::kTrilinear, 1, 1, pass);
+    run_geometry_pass(*scene, lighting, view, textures, TextureFilter::kTrilinear, 1, 1, pass);
   }
 };
 

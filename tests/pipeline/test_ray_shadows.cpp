@@ -150,17 +150,17 @@ TEST(RayShadows, BvhIsCachedUntilTheGeometryChanges) {
   EXPECT_TRUE(rays.update(scene, 1));
   EXPECT_FALSE(rays.update(scene, 1));
   const glm::vec3 up{0, 1, 0};
-  EXPECT_EQ(rays.visibility(0, {0, 0, 0}, up), 0.0f);
-  EXPECT_EQ(rays.visibility(0, {3, 0, 0}, up), 1.0f);
+  EXPECT_EQ(rays.visibility(scene.lights[0], {0, 0, 0}, up), 0.0f);
+  EXPECT_EQ(rays.visibility(scene.lights[0], {3, 0, 0}, up), 1.0f);
   // The occluder's own top is lit: its lifted origin starts above it.
-  EXPECT_EQ(rays.visibility(0, {0, 1, 0}, up), 1.0f);
+  EXPECT_EQ(rays.visibility(scene.lights[0], {0, 1, 0}, up), 1.0f);
   EXPECT_GT(rays.origin_offset(), 0.0f);
   EXPECT_LT(rays.origin_offset(), 1e-3f);
 
   scene.objects[0].model = glm::translate(glm::mat4(1.0f), glm::vec3(3, 1, 0));
   EXPECT_TRUE(rays.update(scene, 1));
-  EXPECT_EQ(rays.visibility(0, {0, 0, 0}, up), 1.0f);
-  EXPECT_EQ(rays.visibility(0, {3, 0, 0}, up), 0.0f);
+  EXPECT_EQ(rays.visibility(scene.lights[0], {0, 0, 0}, up), 1.0f);
+  EXPECT_EQ(rays.visibility(scene.lights[0], {3, 0, 0}, up), 0.0f);
 }
 
 // A build without Embree refuses `ray` with a clear input error (exit 2 in the CLI) instead of

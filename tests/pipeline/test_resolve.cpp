@@ -36,7 +36,7 @@ TEST(Resolve, SrgbEncodingIsCorrectlyRounded) {
   for (size_t i = 0; i < values.size(); ++i) linear[i] = glm::vec3(values[i]);
   Framebuffer out;
   prepare_framebuffer(width, height, false, out);
-  run_resolve(linear, visibility, 1, 1.0f, {0, 0, width, height}, out);
+  run_resolve(linear, visibility, {}, {0, 0, width, height}, out);
 
   int wrong = 0;
   for (size_t i = 0; i < values.size(); ++i) {

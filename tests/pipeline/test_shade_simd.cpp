@@ -29,12 +29,13 @@ Comparison compare_paths(const SceneData& scene, RenderOptions options, int msaa
   options.msaa = msaa;
   options.ssaa = 1;
   const FrameView view = camera_view(scene.camera, options);
+  const FrameLighting lighting{scene.lights, scene.ambient};
   ShadowWork work;
   ShadowMapSet maps;
   ShadowSource shadows;
   if (options.shadows == ShadowMode::kMap && !scene.lights.empty()) {
     std::vector<ShadowMap> planned;
-    plan_shadow_maps(scene, options.shadow_map_size, planned);
+    plan_shadow_maps(scene, lighting.lights, options.shadow_map_size, planned);
     run_shadow_maps(scene, planned, options, 1, work, maps);
     shadows.mode = ShadowMode::kMap;
     shadows.maps = maps.views.data();
@@ -42,7 +43,7 @@ Comparison compare_paths(const SceneData& scene, RenderOptions options, int msaa
   std::vector<TextureView> views;
   make_texture_views(scene.textures, views);
   GeometryPass pass;
-  run_geometry_pass(scene, view, views, options.filter, options.anisotropy, 1, pass);
+  run_geometry_pass(scene, lighting, view, views, options.filter, options.anisotropy, 1, pass);
   const std::vector<TriangleSetup>& triangles = pass.triangles;
   const TileBins& bins = pass.bins;
   const ShadingData& shading = pass.shading;

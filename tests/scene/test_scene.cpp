@@ -211,7 +211,11 @@ TEST(BareModel, IsFramedAndLit) {
   std::string dir = test::scratch_dir("bare_model");
   std::ofstream(dir + "/tri.obj") << "v 10 0 0\nv 14 0 0\nv 10 3 -2\nf 1 2 3\n";
   auto scene = load_bare_model(dir + "/tri.obj", LoadOptions{});
-  EXPECT_FALSE(scene->lights.empty());
+  // Lit by the rig, which moves with the camera, not by lights fixed in the world (SPEC §2).
+  EXPECT_TRUE(scene->lights.empty());
+  EXPECT_EQ(scene->options.light_rig, LightRig::kStudio);
+  EXPECT_EQ(scene->options.cull, CullMode::kNone);
+  EXPECT_TRUE(scene->camera.fit_depth_range);
   glm::vec3 eye(scene->camera.position[0], scene->camera.position[1], scene->camera.position[2]);
   glm::vec3 target(scene->camera.look_at[0], scene->camera.look_at[1], scene->camera.look_at[2]);
   glm::mat4 vp = glm::perspective(glm::radians(scene->camera.fov_y_degrees), 1280.0f / 720.0f,

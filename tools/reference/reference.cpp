@@ -40,6 +40,7 @@
 #include "core/vec3_conversion.h"
 #include "facet/facet.h"
 #include "facet/image_file.h"
+#include "pipeline/frame_plan.h"
 #include "reference_shaders.h"
 #include "scene/option_ranges.h"
 #include "scene/scene.h"
@@ -232,7 +233,9 @@ class GlScene {
   // with MSAA, where a covered sample need not be the pixel centre.
   GlScene(const SceneData& scene, const RenderOptions& options, bool anisotropy_available,
           bool clamp_to_triangle)
-      : scene_(scene), options_(options) {
+      : scene_(scene),
+        options_(options),
+        camera_(check_frame(scene, scene.camera, options, lighting_)) {
     if (clamp_to_triangle && options.msaa > 1)
       surface_program_ = link_program(kSurfaceVertexShader, kClampGeometryShader,
                                       kSurfaceFragmentShader, "#define CLAMP_TO_TRIANGLE\n");
@@ -245,7 +248,7 @@ class GlScene {
     upload_textures(anisotropy_available);
     make_target();
     set_frame_uniforms();
-    if (options.shadows == ShadowMode::kMap && !scene.lights.empty()) make_shadow_maps();
+    if (options.shadows == ShadowMode::kMap && !lighting_.lights.empty()) make_shadow_maps();
     check_gl("uploading the scene");
   }
 
@@ -363,7 +366,7 @@ class GlScene {
     shadow_program_ = link_program(kShadowVertexShader, nullptr, kShadowFragmentShader);
     const int size = options_.shadow_map_size;
     std::vector<ShadowMap> plans;
-    plan_shadow_maps(scene_, size, plans);
+    plan_shadow_maps(scene_, lighting_.lights, size, plans);
     std::vector<GLint> first;
     std::vector<GLfloat> texel_sizes;
     std::vector<glm::mat4> matrices;
@@ -655,21 +658,18 @@ class GlScene {
       throw GlError(fmt::format("{} is incomplete (0x{:04x})", what, status));
   }
 
-  // The camera exactly as facet's frame.cpp builds it: glm::lookAt and glm::perspective with
-  // aspect W/H, multiplied on the CPU so both renderers start from the same float matrix.
+  // The camera exactly as facet's frame plan builds it (camera_view), multiplied on the CPU so
+  // both renderers start from the same float matrix.
   void set_frame_uniforms() {
-    const Camera& c = scene_.camera;
-    const glm::vec3 eye = to_glm_vec3(c.position);
-    glm::mat4 view = glm::lookAt(eye, to_glm_vec3(c.look_at), to_glm_vec3(c.up));
-    glm::mat4 projection =
-        glm::perspective(glm::radians(c.fov_y_degrees),
-                         float(options_.width) / float(options_.height), c.near_plane, c.far_plane);
-    glm::mat4 view_projection = projection * view;
+    const glm::vec3 eye = to_glm_vec3(camera_.position);
+    FrameView view = camera_view(camera_, options_);
+    // camera_view's grid is the supersampled one; only the matrix is wanted here.
+    const glm::mat4 view_projection = view.view_projection;
 
     glUseProgram(surface_program_);
     glUniformMatrix4fv(uniform("u_view_projection"), 1, GL_FALSE, glm::value_ptr(view_projection));
     glUniform3fv(uniform("u_eye"), 1, glm::value_ptr(eye));
-    glUniform3fv(uniform("u_ambient"), 1, glm::value_ptr(scene_.ambient));
+    glUniform3fv(uniform("u_ambient"), 1, glm::value_ptr(lighting_.ambient));
     glUniform1i(uniform("u_map_kd"), 0);
     glUniform1i(uniform("u_map_ks"), 1);
     glUniform1i(uniform("u_map_ke"), 2);
@@ -679,16 +679,16 @@ class GlScene {
     glUniform1i(uniform("u_shadow_maps"), 5);
     glUniform1i(uniform("u_shadows"), 0);
 
-    if (scene_.lights.size() > size_t(kMaxLights))
+    if (lighting_.lights.size() > size_t(kMaxLights))
       throw InputError(
-          fmt::format("the reference renderer lights at most {} lights, the scene has {}",
-                      kMaxLights, scene_.lights.size()));
-    const int count = int(scene_.lights.size());
+          fmt::format("the reference renderer lights at most {} lights, the frame has {}",
+                      kMaxLights, lighting_.lights.size()));
+    const int count = int(lighting_.lights.size());
     std::vector<GLint> types;
     std::vector<glm::vec3> positions, directions, colours;
     std::vector<float> strengths;
     std::vector<glm::vec2> cones;
-    for (const Light& light : scene_.lights) {
+    for (const Light& light : lighting_.lights) {
       types.push_back(light.type == LightType::kPoint ? 0 : light.type == LightType::kSpot ? 1 : 2);
       positions.push_back(light.position);
       directions.push_back(light.direction);
@@ -730,6 +730,9 @@ class GlScene {
 
   const SceneData& scene_;
   const RenderOptions& options_;
+  // Declared in this order: the camera's initialiser fills lighting_.
+  FrameLighting lighting_;  // the scene's lights and the rig's, as facet's frame plan makes them
+  const Camera camera_;     // facet's frame camera: its fitted depth range included
   GLuint surface_program_ = 0, encode_program_ = 0, empty_vertex_array_ = 0;
   std::map<const MeshGeometry*, GpuMesh> meshes_;
   std::vector<GLuint> textures_;
