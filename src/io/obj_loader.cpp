@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +19,7 @@
 #include <unordered_set>
 
 #include "io/image_io.h"
+#include "io/polygon_triangulation.h"
 
 namespace facet {
 namespace {
@@ -26,6 +28,38 @@ namespace fs = std::filesystem;
 
 bool is_space(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
+
+// The wide encoding `text` is in, which facet does not read (OBJ and MTL are ASCII or UTF-8):
+// by its byte-order mark, or else by where the NULs fall in its first bytes (ASCII in UTF-16
+// has one every other byte, in UTF-32 three of four). Null for anything else.
+const char* wide_encoding(std::string_view text) {
+  const auto starts = [&](std::string_view bom) { return text.substr(0, bom.size()) == bom; };
+  using namespace std::string_view_literals;
+  if (starts("\xFF\xFE\0\0"sv)) return "UTF-32 (little-endian)";
+  if (starts("\0\0\xFE\xFF"sv)) return "UTF-32 (big-endian)";
+  if (starts("\xFF\xFE"sv)) return "UTF-16 (little-endian)";
+  if (starts("\xFE\xFF"sv)) return "UTF-16 (big-endian)";
+  const size_t n = std::min<size_t>(text.size(), 256) & ~size_t(3);
+  if (n < 4) return nullptr;
+  size_t zeros[4] = {0, 0, 0, 0};
+  for (size_t i = 0; i < n; ++i) zeros[i % 4] += text[i] == '\0';
+  const size_t quarter = n / 4;
+  if (zeros[0] == 0 && zeros[1] == quarter && zeros[2] == quarter && zeros[3] == quarter)
+    return "UTF-32 (little-endian)";
+  if (zeros[3] == 0 && zeros[0] == quarter && zeros[1] == quarter && zeros[2] == quarter)
+    return "UTF-32 (big-endian)";
+  // Most, not all, ASCII-range characters: a few beyond it have no NUL byte in UTF-16.
+  const size_t even = zeros[0] + zeros[2], odd = zeros[1] + zeros[3];
+  if (odd * 10 >= n / 2 * 9 && even * 10 < n / 2) return "UTF-16 (little-endian)";
+  if (even * 10 >= n / 2 * 9 && odd * 10 < n / 2) return "UTF-16 (big-endian)";
+  return nullptr;
+}
+
+std::string wide_encoding_message(const char* what, const char* encoding) {
+  return fmt::format("this {} is {} text; facet reads ASCII or UTF-8 (convert it, e.g. with "
+                     "iconv -f {} -t UTF-8)",
+                     what, encoding, std::string_view(encoding).substr(0, 6));
 }
 
 bool iequals(std::string_view a, std::string_view b) {
@@ -587,6 +621,8 @@ class ObjParser {
         repeated_(path, diagnostics) {}
 
   MeshFile run(std::string_view text) {
+    if (const char* encoding = wide_encoding(text))
+      throw InputError(path_, 0, wide_encoding_message("OBJ", encoding));
     counts_ = prescan(text, path_, limits_);
     model_.positions.reserve(counts_.positions);
     model_.uvs.reserve(counts_.uvs);
@@ -604,6 +640,7 @@ class ObjParser {
         model_.corners.size() != counts_.triangles * 3) {
       throw std::logic_error(path_ + ": OBJ pre-scan and parse disagree (a facet bug)");
     }
+    triangulate_polygons();
     resolve_materials();
     repeated_.flush();
     if (model_.object_count == 0 && !model_.corners.empty()) model_.object_count = 1;
@@ -686,7 +723,11 @@ class ObjParser {
           path_, line_,
           fmt::format("a face needs at least 3 corners, this one has {}", face_.size()));
     }
-    // A fan around the first corner: exact for the convex polygons exporters write.
+    // A fan around the first corner for now: exact for the convex polygons exporters write.
+    // A face may name vertices defined after it, so polygons are looked at once all positions
+    // are known (triangulate_polygons).
+    if (face_.size() > 3)
+      polygons_.push_back({model_.corners.size(), uint32_t(face_.size()), line_});
     for (size_t i = 1; i + 1 < face_.size(); ++i) {
       model_.corners.push_back(face_[0]);
       model_.corners.push_back(face_[i]);
@@ -835,9 +876,49 @@ class ObjParser {
   // Each library once, however many mtllib lines name it: its materials are there already.
   void load_material_library(const std::string& mtl_path) {
     if (!loaded_libraries_.insert(mtl_path).second) return;
-    parse_mtl(read_text_file(mtl_path, limits_), mtl_path, diagnostics_, model_.materials,
-              material_names_);
+    const std::string text = read_text_file(mtl_path, limits_);
+    if (const char* encoding = wide_encoding(text)) {
+      diagnostics_.warn(mtl_path, 0, wide_encoding_message("MTL", encoding) + "; not read");
+      return;
+    }
+    parse_mtl(text, mtl_path, diagnostics_, model_.materials, material_names_);
   }
+
+  // Each polygon's fan (face()) replaced by its triangulation where that differs: the same
+  // n - 2 triangles' slots, so materials and counts stay as they are.
+  void triangulate_polygons() {
+    std::vector<MeshCorner> polygon;
+    std::vector<glm::vec3> points;
+    std::vector<uint32_t> triangles;
+    for (const Polygon& face : polygons_) {
+      // The fan (c0 c1 c2) (c0 c2 c3) … holds the corners in order: c0, c1, then each third.
+      const MeshCorner* fan = &model_.corners[face.first_corner];
+      polygon.assign({fan[0], fan[1]});
+      for (uint32_t t = 0; t + 2 < face.corners; ++t) polygon.push_back(fan[t * 3 + 2]);
+      points.clear();
+      for (const MeshCorner& corner : polygon) points.push_back(model_.positions[corner.position]);
+      triangles.clear();
+      switch (triangulate_polygon(points.data(), points.size(), triangles)) {
+        case Triangulation::kFan:
+          continue;
+        case Triangulation::kFanTooLarge:
+          diagnostics_.warn(path_, face.line,
+                            fmt::format("a face of {} corners is not convex: fan-triangulated "
+                                        "(facet clips ears of faces up to {} corners)",
+                                        face.corners, kMaxEarClippedCorners));
+          continue;
+        case Triangulation::kEarClipped:
+          for (size_t i = 0; i < triangles.size(); ++i)
+            model_.corners[face.first_corner + i] = polygon[triangles[i]];
+      }
+    }
+  }
+
+  struct Polygon {
+    size_t first_corner;  // of its first triangle in model_.corners
+    uint32_t corners;
+    int line;
+  };
 
   struct UsedName {
     std::string name;
@@ -852,6 +933,7 @@ class ObjParser {
   Counts counts_;
   MeshFile model_;
   std::vector<MeshCorner> face_;                     // reused: no allocation per face
+  std::vector<Polygon> polygons_;                    // the faces of more than 3 corners
   std::vector<UsedName> used_names_;                 // in order of first use: a slot each
   std::unordered_map<std::string, int> used_slots_;  // the slot of each used name
   MaterialNames material_names_;                     // of model_.materials

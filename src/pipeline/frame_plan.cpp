@@ -64,10 +64,11 @@ void warn_after_drawing(const SceneData& scene, CullMode cull, const Framebuffer
   const uint64_t in = stats.triangles_in, after_cull = stats.triangles_after_cull;
   std::string why =
       after_cull == 0
-          ? fmt::format("all {} triangles are outside the view or culled (cull: {})", in,
-                        enum_name(cull))
-          : fmt::format("{} of {} triangles reach the rasterizer but cover no pixel (degenerate, "
-                        "edge-on or too small)",
+          ? fmt::format("all {} triangles are culled: outside the view, of no area on screen, or "
+                        "facing away (cull: {})",
+                        in, enum_name(cull))
+          : fmt::format("{} of {} triangles reach the rasterizer but cover no sample centre "
+                        "(edge-on or too small)",
                         after_cull, in);
   stats.warnings.push_back(locate(scene.source, 0, "no triangle is visible: " + why));
 }

@@ -419,9 +419,7 @@ std::unique_ptr<SceneData> load_bare_model(const std::string& path, const LoadOp
   SceneBuilder builder(*scene, options, diagnostics);
   const SceneBuilder::LoadedModel& model = builder.model(path, NormalsMode::kFile);
   if (model.geometry->indices.empty())
-    throw InputError(path, 0,
-                     fmt::format("no faces: nothing to render ({} vertices)",
-                                 model.geometry->positions.size()));
+    throw InputError(path, 0, "the model has no faces: nothing to render");
   Object object;
   object.geometry = model.geometry;
   object.model = up_axis_rotation(options.up_axis);
