@@ -20,6 +20,8 @@ facet_tests(test_io io facet_io)
 facet_tests(test_scene scene facet_scene)
 facet_tests(test_shading shading facet_shading hwy::hwy)
 facet_tests(test_pipeline pipeline facet_pipeline facet)
+# SPEC §2's defaults for bare models (issue 16): framing, the light rig, warnings, through the API.
+facet_tests(test_defaults defaults facet)
 # The binaries whose tests bound work by the memory it allocates (support/allocation_counter.h).
 foreach(counted test_io test_pipeline)
   target_sources(${counted} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support/allocation_counter.cpp)
