@@ -144,8 +144,11 @@ TEST(TransparentBackground, AlphaIsTheCoveredShareOfTheSamples) {
       EXPECT_EQ(int(clear.rgba8[at + 3]), expected[covered]) << x << "," << y;
       EXPECT_EQ(int(opaque.rgba8[at + 3]), 255);
       for (int c = 0; c < 3; ++c) {
-        if (covered == 4) EXPECT_EQ(clear.rgba8[at + c], opaque.rgba8[at + c]);
-        if (covered == 0) EXPECT_EQ(clear.rgba8[at + c], 0);
+        if (covered == 4) {
+          EXPECT_EQ(clear.rgba8[at + c], opaque.rgba8[at + c]);
+        } else if (covered == 0) {
+          EXPECT_EQ(clear.rgba8[at + c], 0);
+        }
       }
       ++seen[covered];
     }
