@@ -60,6 +60,10 @@ class Presenter {
 // each opens a window with a client area of width×height and throws std::runtime_error when it
 // cannot.
 std::unique_ptr<Presenter> make_sdl_presenter(const std::string& title, int width, int height);
+// Throws InputError "no display: …" where SDL could open no window: on a desktop system no X11
+// or Wayland display is named and SDL_VIDEODRIVER chooses no driver. (SDL would otherwise fall
+// back to a driver that shows nothing, and the viewer would run unseen until killed.)
+void check_sdl_display();
 std::unique_ptr<Presenter> make_gdi_presenter(const std::string& title, int width, int height);
 
 }  // namespace facet

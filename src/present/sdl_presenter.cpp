@@ -4,6 +4,7 @@
 #include <SDL.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -39,6 +40,14 @@ bool map_scancode(SDL_Scancode code, Key& key) {
   return false;
 }
 
+constexpr const char* kNoDisplay = "no display: set DISPLAY (or use facet render)";
+
+// Drivers that open no window anyone sees; SDL reaches them when the real ones fail.
+bool shows_nothing(const char* driver) {
+  const std::string name = driver ? driver : "";
+  return name == "offscreen" || name == "dummy" || name == "evdev";
+}
+
 class SdlPresenter final : public Presenter {
  public:
   SdlPresenter(const std::string& title, int width, int height) {
@@ -46,7 +55,14 @@ class SdlPresenter final : public Presenter {
     SDL_SetHint(SDL_HINT_RENDER_DRIVER, "software");
     // A compositor-less X server (Xvfb) is all the tests have; never block on vsync there.
     SDL_SetHint(SDL_HINT_RENDER_VSYNC, "0");
-    if (SDL_Init(SDL_INIT_VIDEO) != 0) fail("SDL_Init");
+    if (SDL_Init(SDL_INIT_VIDEO) != 0) {
+      check_sdl_display();  // the likelier reason, said plainly
+      fail("SDL_Init");
+    }
+    if (shows_nothing(SDL_GetCurrentVideoDriver()) && !std::getenv("SDL_VIDEODRIVER")) {
+      SDL_Quit();
+      throw InputError(kNoDisplay);
+    }
     window_ = SDL_CreateWindow(title.c_str(), SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, width,
                                height, SDL_WINDOW_RESIZABLE);
     if (!window_) fail("SDL_CreateWindow");
@@ -128,6 +144,17 @@ class SdlPresenter final : public Presenter {
 };
 
 }  // namespace
+
+void check_sdl_display() {
+#if defined(__unix__) && !defined(__APPLE__)
+  const auto named = [](const char* variable) {
+    const char* value = std::getenv(variable);
+    return value && *value;
+  };
+  if (!named("DISPLAY") && !named("WAYLAND_DISPLAY") && !named("SDL_VIDEODRIVER"))
+    throw InputError(kNoDisplay);
+#endif
+}
 
 std::unique_ptr<Presenter> make_sdl_presenter(const std::string& title, int width, int height) {
   return std::make_unique<SdlPresenter>(title, width, height);

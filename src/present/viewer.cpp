@@ -426,6 +426,9 @@ void check_viewer_options(const ViewerOptions& options) {
     throw InputError("--window must be sdl or gdi, not \"" + backend + "\"");
   if (backend == "sdl" && !FACET_HAVE_SDL2)
     throw InputError("--window sdl: SDL2 is not compiled into this build");
+#if FACET_HAVE_SDL2
+  if (backend == "sdl") check_sdl_display();
+#endif
   if (backend == "gdi" && !FACET_HAVE_GDI)
     throw InputError("--window gdi: the GDI window exists only in the Windows build");
   if (options.frames < 0) throw InputError("--frames must be 0 (interactive) or more");
