@@ -171,6 +171,9 @@ void apply_camera_flags(const RenderFlags& f, facet::Scene& scene) {
     c.ortho_height = *f.ortho;
   }
   if (f.fov) c.fov_y_degrees = *f.fov;
+  // The field of view must be right before it frames anything (a distance of ∞ for fov 0).
+  facet::Camera field = c;
+  facet::check_camera(field, camera_flag_names(f));
   const bool automatic = c.fit_depth_range;  // a bare model's camera
   if (orbit || (automatic && !placed && (f.size || f.fov || f.ortho))) {
     facet::Orbit where;
@@ -188,8 +191,9 @@ void apply_camera_flags(const RenderFlags& f, facet::Scene& scene) {
   if (f.near_plane || f.far_plane) c.fit_depth_range = false;
   const std::string warning = facet::check_camera(c, camera_flag_names(f));
   if (warning.empty()) return;
-  if (f.strict) throw facet::InputError(warning);
-  fmt::print(stderr, "warning: {}\n", warning);
+  // Located at the input, like every warning (SPEC §2): its camera is what was changed.
+  if (f.strict) throw facet::InputError(f.input, 0, warning);
+  fmt::print(stderr, "warning: {}: {}\n", f.input, warning);
 }
 
 facet::Scene load_scene(const RenderFlags& f) {

@@ -716,3 +716,91 @@ TEST_F(CliTest, InfoDemo) {
 }
 
 }  // namespace
+
+// ---- Issue 16: cameras and pictures that are probably wrong -----------------------------------
+
+// Acceptance 3: each degenerate camera is one error line naming the flag, or the scene file and
+// line, in render and in bench; a top-down camera with the default up renders with a warning.
+TEST_F(CliTest, DegenerateCamerasAreRefusedWhereTheyCameFrom) {
+  write("tri.obj", triangle_obj());
+  const std::vector<std::pair<std::vector<std::string>, std::string>> flags = {
+      {{"--camera-pos", "1,2,3", "--look-at", "1,2,3"},
+       "error: --camera-pos and --look-at are the same point: the camera looks nowhere\n"},
+      {{"--up", "0,0,0"}, "error: --up must not be zero\n"},
+      {{"--look-at", "nan,0,0"}, "error: --look-at must be finite\n"},
+      {{"--fov", "0"}, "error: --fov must be in (0, 180)\n"},
+      {{"--near", "0"}, "error: --near must be finite and > 0\n"},
+      {{"--near", "5", "--far", "1"}, "error: --far must be greater than --near\n"},
+      {{"--ortho", "-1"}, "error: --ortho must be finite and > 0\n"},
+      {{"--distance", "0"}, "error: --distance must be finite and > 0\n"},
+      {{"--azimuth", "30", "--camera-pos", "0,0,4"}, "error: --azimuth, --elevation and"},
+  };
+  for (const auto& [extra, message] : flags) {
+    for (const char* command : {"render", "bench"}) {
+      std::vector<std::string> args = {command, "tri.obj", "--size", "16x16"};
+      if (std::string(command) == "render") args.insert(args.end(), {"-o", "out.png"});
+      args.insert(args.end(), extra.begin(), extra.end());
+      const RunResult r = expect_input_error(args, message);
+    }
+  }
+  const std::vector<std::pair<std::string, std::string>> scenes = {
+      {"{\n  \"camera\": {\"position\": [1, 2, 3],\n             \"look_at\": [1, 2, 3]}\n}\n",
+       "error: scene.json:2: \"position\" and \"look_at\" are the same point"},
+      {"{\n\n  \"camera\": {\"up\": [0, 0, 0]}\n}\n", "error: scene.json:3: \"up\" must not be zero"},
+      {"{\n  \"camera\": {\"near\": 2, \"far\": 1}\n}\n",
+       "error: scene.json:2: \"far\" must be greater than \"near\""},
+      {"{\n  \"camera\": {\"projection\": \"orthographic\", \"ortho_height\": 0}\n}\n",
+       "error: scene.json:2: \"ortho_height\" must be finite and > 0"},
+  };
+  for (const auto& [json, message] : scenes) {
+    write("scene.json", json);
+    expect_input_error({"render", "scene.json", "-o", "out.png"}, message);
+  }
+  expect_warning("tri.obj", {"--camera-pos", "0,5,0", "--look-at", "0,0,0"},
+                 "warning: tri.obj: \"up\" (0, 1, 0) is parallel",
+                 "to the view direction; using (0, 0, -1)");
+  write("top.json",
+        "{\n  \"ambient\": [1, 1, 1],\n  \"camera\": {\"position\": [0, 5, 0]},\n"
+        "  \"objects\": [{\"primitive\": \"cube\"}]\n}\n");
+  expect_warning("top.json", {}, "warning: top.json:3: \"up\" (0, 1, 0) is parallel", "(0, 0, -1)");
+}
+
+// Acceptance 4: each empty result has its warning, and --strict refuses it; a bare model with no
+// faces is an error.
+TEST_F(CliTest, EmptyResultsAreWarnedAndStrictRefusesThem) {
+  write("empty.obj", "");
+  write("points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
+  for (const char* model : {"empty.obj", "points.obj"})
+    expect_input_error({"render", model, "-o", "out.png"},
+                       std::string("error: ") + model + ": the model has no faces");
+  write("degenerate.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nf 1 2 3\nf 2 3 1\n");
+  write("point.obj", "v 1 1 1\nv 1 1 1\nv 1 1 1\nf 1 2 3\nf 3 2 1\n");
+  expect_warning("degenerate.obj", {}, "warning: degenerate.obj: no triangle is visible",
+                 "all 2 triangles are culled");
+  expect_warning("point.obj", {}, "warning: point.obj: no triangle is visible",
+                 "all 2 triangles are culled");
+  write("scale0.json",
+        "{\"ambient\": [1, 1, 1], \"objects\": [{\"primitive\": \"cube\", \"scale\": 0}]}");
+  expect_warning("scale0.json", {}, "warning: scale0.json: no triangle is visible", "culled");
+  write("back.obj", "v 0 0 0\nv 0 1 0\nv 1 0 0\nf 1 2 3\n");
+  write("back.json",
+        "{\"ambient\": [1, 1, 1], \"camera\": {\"position\": [0.3, 0.3, 3], \"look_at\": "
+        "[0.3, 0.3, 0]}, \"render\": {\"cull\": \"back\"}, \"objects\": [{\"mesh\": "
+        "\"back.obj\"}]}");
+  expect_warning("back.json", {}, "warning: back.json: no triangle is visible", "(cull: back)");
+  // An edge-on polygon: the camera in its plane.
+  write("edge.obj", "v -1 0 -1\nv 1 0 -1\nv 1 0 1\nv -1 0 1\nf 1 2 3 4\n");
+  expect_warning("edge.obj", {"--camera-pos", "0,0,5", "--look-at", "0,0,0"},
+                 "warning: edge.obj: no triangle is visible", "culled");
+  write("dark.json", "{\"objects\": [{\"primitive\": \"cube\"}]}");
+  expect_warning("dark.json", {}, "warning: dark.json: no light, ambient or emission",
+                 "--light-rig studio");
+  write("nothing.json", "{\"ambient\": [1, 1, 1]}");
+  expect_warning("nothing.json", {}, "warning: nothing.json: nothing to draw", "no triangles");
+  // A light rig lights a scene file too; the bare model without one is dark.
+  write("tri.obj", triangle_obj());
+  expect_warning("tri.obj", {"--light-rig", "none"}, "warning: tri.obj: no light", "black");
+  const RunResult lit = run({"render", "dark.json", "-o", "lit.png", "--light-rig", "headlight",
+                             "--strict", "--size", "16x16"});
+  EXPECT_EQ(lit.exit_code, 0) << lit.err;
+}
