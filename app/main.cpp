@@ -96,8 +96,9 @@ void add_render_flags(CLI::App& app, RenderFlags& f) {
   app.add_option("--near", f.near_plane, "near clip plane (a bare model's is fitted to it)");
   app.add_option("--far", f.far_plane, "far clip plane (a bare model's is fitted to it)");
   app.add_option("--ortho", f.ortho, "orthographic camera showing this height");
-  app.add_option("--up-axis", f.up_axis,
-                 "the bare model's up axis, turned upright: " + facet::enum_name_list<facet::Axis>());
+  app.add_option(
+      "--up-axis", f.up_axis,
+      "the bare model's up axis, turned upright: " + facet::enum_name_list<facet::Axis>());
   app.add_option("--background", f.background, "background: R,G,B (linear) or transparent");
   app.add_option("--light-rig", f.light_rig,
                  "lights that move with the camera: " + facet::enum_name_list<facet::LightRig>() +
@@ -160,8 +161,8 @@ void apply_camera_flags(const RenderFlags& f, facet::Scene& scene) {
     throw facet::InputError(
         "--azimuth, --elevation and --distance orbit the scene's centre: give them or "
         "--camera-pos/--look-at, not both");
-  for (const auto& [flag, value] : {std::pair{"--azimuth", f.azimuth},
-                                    std::pair{"--elevation", f.elevation}})
+  for (const auto& [flag, value] :
+       {std::pair{"--azimuth", f.azimuth}, std::pair{"--elevation", f.elevation}})
     if (value && !std::isfinite(*value))
       throw facet::InputError(fmt::format("{} must be finite", flag));
   if (f.distance && !(*f.distance > 0 && std::isfinite(*f.distance)))

@@ -158,8 +158,8 @@ struct RenderOptions {
   // Where nothing is drawn the picture is see-through: alpha is the share of a pixel's samples
   // that were covered, and the colour is the covered samples' own (unpremultiplied), SPEC §3.
   bool transparent_background = false;
-  int msaa = 1;              // 1, 2, 4 or 8 samples per pixel (SPEC §4 positions)
-  int ssaa = 1;              // N: N×N shaded samples per pixel
+  int msaa = 1;  // 1, 2, 4 or 8 samples per pixel (SPEC §4 positions)
+  int ssaa = 1;  // N: N×N shaded samples per pixel
   TextureFilter filter = TextureFilter::kTrilinear;
   int anisotropy = 16;
   ShadowMode shadows = ShadowMode::kOff;

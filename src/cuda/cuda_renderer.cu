@@ -331,6 +331,7 @@ struct DeviceScene {
   size_t vertex_count = 0, triangle_count = 0;
   DeviceArray<glm::vec3> positions, normals;
   DeviceArray<glm::vec2> uvs;
+  DeviceArray<glm::vec3> colors;  // empty when no mesh has vertex colours
   DeviceArray<glm::vec4> tangents;
   DeviceArray<uint32_t> vertex_object, indices, triangle_material, triangle_object;
   DeviceArray<glm::vec4> texels;
@@ -407,6 +408,8 @@ void CudaRenderer::Impl::upload_scene(const SceneData& s) {
   if (scene.uploaded_from == &s && scene.geometry == geometry) return;
   std::vector<glm::vec3> positions, normals;
   std::vector<glm::vec2> uvs;
+  std::vector<glm::vec3> colors;  // white for meshes without, where any mesh has them
+  const bool colored = s.has_vertex_colors();
   std::vector<glm::vec4> tangents;
   std::vector<uint32_t> vertex_object, indices, triangle_material, triangle_object;
   for (size_t o = 0; o < s.objects.size(); ++o) {
@@ -416,6 +419,9 @@ void CudaRenderer::Impl::upload_scene(const SceneData& s) {
     positions.insert(positions.end(), mesh.positions.begin(), mesh.positions.end());
     normals.insert(normals.end(), mesh.normals.begin(), mesh.normals.end());
     uvs.insert(uvs.end(), mesh.uvs.begin(), mesh.uvs.end());
+    if (colored && mesh.colors.empty())
+      colors.insert(colors.end(), mesh.positions.size(), glm::vec3(1.0f));
+    if (colored) colors.insert(colors.end(), mesh.colors.begin(), mesh.colors.end());
     tangents.insert(tangents.end(), mesh.tangents.begin(), mesh.tangents.end());
     vertex_object.insert(vertex_object.end(), mesh.positions.size(), uint32_t(o));
     for (uint32_t index : mesh.indices) indices.push_back(base + index);
@@ -426,6 +432,7 @@ void CudaRenderer::Impl::upload_scene(const SceneData& s) {
   scene.positions.upload(positions);
   scene.normals.upload(normals);
   scene.uvs.upload(uvs);
+  scene.colors.upload(colors);
   scene.tangents.upload(tangents);
   scene.vertex_object.upload(vertex_object);
   scene.indices.upload(indices);
@@ -490,6 +497,7 @@ ShadingData CudaRenderer::Impl::shading_data(PassBuffers& pass, const FrameView&
   d.normal = pass.normal.data();
   d.tangent = pass.tangent.data();
   d.uv = scene.uvs.data();
+  d.color = scene.colors.size() ? scene.colors.data() : nullptr;
   d.sources = pass.sources.data();
   d.attributes = pass.attributes.data();
   d.materials = scene.materials.data();
@@ -754,16 +762,16 @@ FrameStats CudaRenderer::draw(const SceneData& s, const FramePlan& plan, Framebu
   d.out_depth.resize(pixels);
   d.out_linear.resize(options.keep_linear ? pixels * 3 : 0);
   ResolveTarget target{d.linear.data(),
-                             d.depth.data(),
-                             view.width,
-                             view.samples,
-                             options.ssaa,
-                             options.width,
-                             options.exposure,
-                             d.srgb.data(),
-                             d.rgba8.data(),
-                             d.out_depth.data(),
-                             options.keep_linear ? d.out_linear.data() : nullptr};
+                       d.depth.data(),
+                       view.width,
+                       view.samples,
+                       options.ssaa,
+                       options.width,
+                       options.exposure,
+                       d.srgb.data(),
+                       d.rgba8.data(),
+                       d.out_depth.data(),
+                       options.keep_linear ? d.out_linear.data() : nullptr};
   target.transparent = options.transparent_background;
   const dim3 block(16, 16), grid(blocks_for(options.width, 16), blocks_for(options.height, 16));
   resolve_kernel<<<grid, block>>>(target, options.height);

@@ -57,9 +57,10 @@ const char* wide_encoding(std::string_view text) {
 }
 
 std::string wide_encoding_message(const char* what, const char* encoding) {
-  return fmt::format("this {} is {} text; facet reads ASCII or UTF-8 (convert it, e.g. with "
-                     "iconv -f {} -t UTF-8)",
-                     what, encoding, std::string_view(encoding).substr(0, 6));
+  return fmt::format(
+      "this {} is {} text; facet reads ASCII or UTF-8 (convert it, e.g. with "
+      "iconv -f {} -t UTF-8)",
+      what, encoding, std::string_view(encoding).substr(0, 6));
 }
 
 bool iequals(std::string_view a, std::string_view b) {

@@ -159,8 +159,9 @@ void FrameRenderer::draw_tiles(const FramePlan& plan, const ShadowSource& shadow
     scratch.linear.resize(kTilePixels);
   }
   const BackgroundPixel background =
-      resolve_in_tile ? resolve_background(inputs.background, view.samples, resolve_options(options))
-                      : BackgroundPixel{};
+      resolve_in_tile
+          ? resolve_background(inputs.background, view.samples, resolve_options(options))
+          : BackgroundPixel{};
   order_tiles(bins, drawn_tiles_, tile_order_);
   for (TileScratch& scratch : tile_scratch_)
     scratch.raster_ns = scratch.shade_ns = scratch.resolve_ns = 0;

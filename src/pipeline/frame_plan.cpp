@@ -1,11 +1,11 @@
 // The frame plan (frame_plan.h): the decisions both backends share, made once.
 #include "pipeline/frame_plan.h"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <glm/gtc/matrix_transform.hpp>
 #include <thread>
-
-#include <fmt/core.h>
 
 #include "core/diagnostics.h"
 #include "core/vec3_conversion.h"
@@ -35,8 +35,7 @@ uint64_t frame_bytes(const RenderOptions& o, const std::vector<Light>* lights) {
   if (lights && o.shadows == ShadowMode::kMap) {
     const uint64_t tiles = uint64_t(o.shadow_map_size + kShadowTile - 1) / kShadowTile;
     const uint64_t face = (tiles * tiles + 1) * kShadowTile * kShadowTile * sizeof(float);
-    for (const Light& light : *lights)
-      bytes += face * (light.type == LightType::kPoint ? 6 : 1);
+    for (const Light& light : *lights) bytes += face * (light.type == LightType::kPoint ? 6 : 1);
   }
   return bytes;
 }
@@ -46,7 +45,8 @@ uint64_t frame_bytes(const RenderOptions& o, const std::vector<Light>* lights) {
 // The warnings of a picture that is probably not what was meant, before it is drawn (SPEC §2).
 void warn_before_drawing(const SceneData& scene, const FramePlan& plan, FrameStats& stats) {
   if (scene.triangle_count() == 0)
-    stats.warnings.push_back(locate(scene.source, 0, "nothing to draw: the scene has no triangles"));
+    stats.warnings.push_back(
+        locate(scene.source, 0, "nothing to draw: the scene has no triangles"));
   else if (!has_any_light(scene, plan.lighting))
     stats.warnings.push_back(
         locate(scene.source, 0,
@@ -64,12 +64,14 @@ void warn_after_drawing(const SceneData& scene, CullMode cull, const Framebuffer
   const uint64_t in = stats.triangles_in, after_cull = stats.triangles_after_cull;
   std::string why =
       after_cull == 0
-          ? fmt::format("all {} triangles are culled: outside the view, of no area on screen, or "
-                        "facing away (cull: {})",
-                        in, enum_name(cull))
-          : fmt::format("{} of {} triangles reach the rasterizer but cover no sample centre "
-                        "(edge-on or too small)",
-                        after_cull, in);
+          ? fmt::format(
+                "all {} triangles are culled: outside the view, of no area on screen, or "
+                "facing away (cull: {})",
+                in, enum_name(cull))
+          : fmt::format(
+                "{} of {} triangles reach the rasterizer but cover no sample centre "
+                "(edge-on or too small)",
+                after_cull, in);
   stats.warnings.push_back(locate(scene.source, 0, "no triangle is visible: " + why));
 }
 

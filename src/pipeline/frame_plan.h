@@ -11,14 +11,14 @@
 namespace facet {
 
 struct FramePlan {
-  RenderOptions options;  // validated: within SPEC's ranges and this build's abilities
-  Camera camera;          // the scene's, validated, with its fitted depth range (frame_camera)
-  FrameView view;         // the image pass (camera_view)
+  RenderOptions options;   // validated: within SPEC's ranges and this build's abilities
+  Camera camera;           // the scene's, validated, with its fitted depth range (frame_camera)
+  FrameView view;          // the image pass (camera_view)
   FrameLighting lighting;  // the scene's lights and the rig's, placed for `camera`
   // options.background, or black where it is transparent: the resolve then divides the covered
   // samples' colour by their share, and black samples add nothing to it.
   glm::vec3 background{0.0f};
-  int threads = 1;             // workers: options.threads, or every core for 0
+  int threads = 1;  // workers: options.threads, or every core for 0
   // Where V_i comes from: options.shadows, but off when the frame has no light.
   ShadowMode shadows = ShadowMode::kOff;
   // shadows == kMap and the maps of the backend's last frame were drawn for another key (or

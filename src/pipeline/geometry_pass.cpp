@@ -6,9 +6,9 @@
 namespace facet {
 
 GeometryTimes run_geometry_pass(const SceneData& scene, const FrameLighting& lighting,
-                                const FrameView& view,
-                                const std::vector<TextureView>& textures, TextureFilter filter,
-                                int anisotropy, int threads, GeometryPass& pass) {
+                                const FrameView& view, const std::vector<TextureView>& textures,
+                                TextureFilter filter, int anisotropy, int threads,
+                                GeometryPass& pass) {
   GeometryTimes times;
   Clock::time_point since = Clock::now();
   run_vertex(scene, view, threads, pass.vertices, pass.sources);
@@ -20,8 +20,8 @@ GeometryTimes run_geometry_pass(const SceneData& scene, const FrameLighting& lig
   since = Clock::now();
   run_bin(pass.triangles, pass.setup_chunks.ranges, view, threads, pass.bins);
   times.bin_ms = elapsed_ms(since);
-  pass.shading = make_shading_data(scene, lighting, pass.vertices, pass.sources, pass.attributes, textures,
-                                   view, filter, anisotropy);
+  pass.shading = make_shading_data(scene, lighting, pass.vertices, pass.sources, pass.attributes,
+                                   textures, view, filter, anisotropy);
   return times;
 }
 

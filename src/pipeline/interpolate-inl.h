@@ -149,7 +149,6 @@ HWY_INLINE LanePixelBarycentrics interpolate_pixel(DF df, const LaneTriangles& l
   return out;
 }
 
-
 }  // namespace HWY_NAMESPACE
 }  // namespace facet
 HWY_AFTER_NAMESPACE();

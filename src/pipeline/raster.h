@@ -7,8 +7,8 @@
 #include <type_traits>
 
 #include "core/hd.h"
-#include "pipeline/raster_simd.h"
 #include "pipeline/frame_data.h"
+#include "pipeline/raster_simd.h"
 
 namespace facet {
 

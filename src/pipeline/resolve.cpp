@@ -99,11 +99,16 @@ void run_resolve_tile(const TileSamples& tile, const glm::vec3* linear, const Re
 
 void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& visibility,
                  const ResolveOptions& look, const PixelRect& rect, Framebuffer& out) {
-  ResolveTarget target{linear.data(),    visibility.depth.data(),
-                       visibility.width, visibility.samples,
-                       look.ssaa,        out.width,
-                       look.exposure,    &srgb_tables(),
-                       out.rgba8.data(), out.depth.data(),
+  ResolveTarget target{linear.data(),
+                       visibility.depth.data(),
+                       visibility.width,
+                       visibility.samples,
+                       look.ssaa,
+                       out.width,
+                       look.exposure,
+                       &srgb_tables(),
+                       out.rgba8.data(),
+                       out.depth.data(),
                        out.linear.empty() ? nullptr : out.linear.data()};
   target.transparent = look.transparent;
   resolve_rect(target, rect);
@@ -118,9 +123,8 @@ BackgroundPixel resolve_background(glm::vec3 background, int samples, const Reso
   std::fill_n(linear, look.ssaa, background);
   std::fill_n(depth, look.ssaa * samples, 1.0f);
   BackgroundPixel pixel;
-  ResolveTarget target{linear,      depth,         0,           samples,
-                       look.ssaa,   1,             look.exposure, &srgb_tables(),
-                       pixel.rgba8, &pixel.depth, pixel.linear};
+  ResolveTarget target{linear,        depth,          0,           samples,      look.ssaa,   1,
+                       look.exposure, &srgb_tables(), pixel.rgba8, &pixel.depth, pixel.linear};
   target.transparent = look.transparent;
   resolve_pixel(target, 0, 0);
   return pixel;

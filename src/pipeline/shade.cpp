@@ -34,6 +34,7 @@ ShadingData make_shading_data(const SceneData& scene, const FrameLighting& light
   d.normal = vertices.normal.data();
   d.tangent = vertices.tangent.data();
   d.uv = vertices.uv.data();
+  d.color = vertices.color.empty() ? nullptr : vertices.color.data();
   d.vertex_count = vertices.uv.size();
   d.sources = sources.data();
   d.attributes = attributes.data();

@@ -18,6 +18,7 @@ struct ShadingData {
   const glm::vec3* normal = nullptr;   // VertexBuffer::normal
   const glm::vec4* tangent = nullptr;  // VertexBuffer::tangent
   const glm::vec2* uv = nullptr;       // VertexBuffer::uv
+  const glm::vec3* color = nullptr;    // VertexBuffer::color (null: none in the scene)
   size_t vertex_count = 0;
   const SourceTriangle* sources = nullptr;
   const TriangleAttributes* attributes = nullptr;  // by TriangleSetup index
@@ -61,6 +62,7 @@ FACET_HD glm::vec3 shade_triangle_at(const ShadingData& d, const TriangleSetup& 
   SurfaceSample surface =
       evaluate_material(material, d.textures, uv, gradient, d.filter, d.anisotropy);
   surface.position = position;
+  if (d.color) surface.albedo *= interpolate_vertex(d.color, source, pb.b);
   float length = glm::length(normal);
   surface.normal = length > 0.0f ? normal / length : glm::vec3(0.0f, 1.0f, 0.0f);
   if (material.map_normal >= 0) {

@@ -131,6 +131,7 @@ void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const 
       albedo = albedo *
                sample_diffuse_map(df, d, d.textures[material.map_kd], uv, uv_dx, uv_dy, lod, taps);
     }
+    if (d.color) albedo = albedo * interpolate_vertex(df, &d.color[0].x, 3, lt.vertex, pb.b);
 
     const V3 radiance = blinn_phong_radiance(df, material.ke, d.ambient, albedo, sums);
     hn::Store(radiance.x, df, colour[0]);

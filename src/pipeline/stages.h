@@ -105,9 +105,9 @@ struct GeometryTimes {
 // `textures` (make_texture_views of the scene's), sampled with `filter` and `anisotropy`, lit by
 // `lighting` (the frame's; a shadow pass, which shades nothing, gives none).
 GeometryTimes run_geometry_pass(const SceneData& scene, const FrameLighting& lighting,
-                                const FrameView& view,
-                                const std::vector<TextureView>& textures, TextureFilter filter,
-                                int anisotropy, int threads, GeometryPass& pass);
+                                const FrameView& view, const std::vector<TextureView>& textures,
+                                TextureFilter filter, int anisotropy, int threads,
+                                GeometryPass& pass);
 
 // shade.cpp: what a pass's ShadingData holds besides its arrays (lights, ambient, eye and
 // sampling), the same on both backends, whose arrays are their own; and the CPU's, over the

@@ -63,6 +63,8 @@ void run_vertex(const SceneData& scene, const FrameView& view, int threads, Vert
   }
   vertices.clip.resize(vertex_count);
   vertices.uv.resize(vertex_count);
+  const bool colored = !view.depth_only && scene.has_vertex_colors();
+  vertices.color.resize(colored ? vertex_count : 0);
   if (!view.depth_only) {
     vertices.world.resize(vertex_count);
     vertices.normal.resize(vertex_count);
@@ -89,6 +91,7 @@ void run_vertex(const SceneData& scene, const FrameView& view, int threads, Vert
     for (size_t i = block.begin; i < block.end; ++i) {
       const size_t v = block.vertex_base + i;
       vertices.uv[v] = mesh.uvs[i];
+      if (colored) vertices.color[v] = mesh.colors.empty() ? glm::vec3(1.0f) : mesh.colors[i];
       if (view.depth_only) {
         vertices.clip[v] =
             view.view_projection * (object.model * glm::vec4(mesh.positions[i], 1.0f));

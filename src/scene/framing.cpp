@@ -43,10 +43,11 @@ void frame_scene(SceneData& scene, const Orbit& orbit) {
                           std::cos(azimuth) * std::cos(elevation));
   // +Y, but within a degree of a pole, where +Y is (nearly) the view direction, the orbit's
   // tangent towards +Y: perpendicular to the view, and turning with the azimuth.
-  const glm::vec3 up = std::abs(orbit.elevation_degrees) < 89.0f
-                           ? glm::vec3(0, 1, 0)
-                           : glm::vec3(-std::sin(azimuth) * std::sin(elevation), std::cos(elevation),
-                                       -std::cos(azimuth) * std::sin(elevation));
+  const glm::vec3 up =
+      std::abs(orbit.elevation_degrees) < 89.0f
+          ? glm::vec3(0, 1, 0)
+          : glm::vec3(-std::sin(azimuth) * std::sin(elevation), std::cos(elevation),
+                      -std::cos(azimuth) * std::sin(elevation));
   camera.position = to_vec3_array(centre + outward * distance);
   camera.look_at = to_vec3_array(centre);
   camera.up = to_vec3_array(up);

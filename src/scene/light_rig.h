@@ -19,8 +19,7 @@ struct FrameLighting {
 //     behind and above, all directional, and ambient 0.05 — a photographer's three lights;
 //   headlight: one directional light shining along the view;
 //   none: only the scene's lights.
-void frame_lighting(const SceneData& scene, const Camera& camera, LightRig rig,
-                    FrameLighting& out);
+void frame_lighting(const SceneData& scene, const Camera& camera, LightRig rig, FrameLighting& out);
 
 // Whether anything lights the frame: a light, ambient, or an emissive material.
 bool has_any_light(const SceneData& scene, const FrameLighting& lighting);

@@ -22,7 +22,9 @@ glm::vec3 safe_normalize(glm::vec3 v) {
 // per-triangle flat normal, so flat corners of different faces never merge.
 class VertexWelder {
  public:
-  explicit VertexWelder(MeshGeometry& mesh) : mesh_(mesh) {}
+  // A file's colours are per position, so the position key picks the colour too.
+  VertexWelder(MeshGeometry& mesh, const std::vector<glm::vec3>& colors)
+      : mesh_(mesh), colors_(colors) {}
   uint32_t add(int64_t position_key, int64_t uv_key, int64_t normal_key, glm::vec3 position,
                glm::vec2 uv, glm::vec3 normal) {
     Key key{position_key, uv_key, normal_key};
@@ -31,6 +33,7 @@ class VertexWelder {
       mesh_.positions.push_back(position);
       mesh_.uvs.push_back(uv);
       mesh_.normals.push_back(normal);
+      if (!colors_.empty()) mesh_.colors.push_back(colors_[size_t(position_key)]);
     }
     return it->second;
   }
@@ -49,6 +52,7 @@ class VertexWelder {
     }
   };
   MeshGeometry& mesh_;
+  const std::vector<glm::vec3>& colors_;
   std::unordered_map<Key, uint32_t, KeyHash> index_;
 };
 
@@ -110,7 +114,7 @@ MeshGeometry build_mesh(const MeshFile& model, NormalsMode mode) {
     for (glm::vec3& n : smooth) n = safe_normalize(n);
   }
 
-  VertexWelder welder(mesh);
+  VertexWelder welder(mesh, model.colors);
   for (size_t t = 0; t < triangles; ++t) {
     const MeshCorner* c = &model.corners[t * 3];
     bool file_normals =

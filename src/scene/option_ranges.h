@@ -73,8 +73,8 @@ std::optional<std::string> camera_error(const Camera& camera, const CameraNames&
 void validate_camera(const Camera& camera);
 // An up parallel to the view direction leaves the picture's rotation undefined: it is replaced
 // by the world axis least aligned with the view (ties: Z, then X, then Y), with the sign of
-// up·view: looking straight down with up +Y gives up -Z, +X to the right as on a map. Returns the warning to give, or nullopt when the up
-// was fine. The camera must have passed camera_error.
+// up·view: looking straight down with up +Y gives up -Z, +X to the right as on a map. Returns the
+// warning to give, or nullopt when the up was fine. The camera must have passed camera_error.
 std::optional<std::string> fix_parallel_up(Camera& camera, const CameraNames& names = {});
 
 }  // namespace facet

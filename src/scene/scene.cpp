@@ -11,6 +11,12 @@ uint64_t SceneData::triangle_count() const {
   return count;
 }
 
+bool SceneData::has_vertex_colors() const {
+  for (const Object& object : objects)
+    if (!object.geometry->colors.empty()) return true;
+  return false;
+}
+
 void SceneData::world_bounds(glm::vec3& lo, glm::vec3& hi) const {
   lo = glm::vec3(INFINITY);
   hi = glm::vec3(-INFINITY);

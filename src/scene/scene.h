@@ -57,6 +57,9 @@ struct MeshGeometry {
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;
   std::vector<glm::vec2> uvs;
+  // Linear RGB per vertex, multiplying the material's diffuse colour (PLY vertex colours);
+  // empty when the file has none.
+  std::vector<glm::vec3> colors;
   // Per-vertex tangent (direction of increasing u) and, in w, the handedness ±1 of the
   // bitangent B = w · cross(N, T) (direction of increasing v): the frame of normal maps.
   std::vector<glm::vec4> tangents;
@@ -102,6 +105,7 @@ class SceneData {
   int mesh_files = 0;                 // distinct model files loaded
 
   uint64_t triangle_count() const;
+  bool has_vertex_colors() const;  // some object's mesh has them
   // World-space bounding box of every object.
   void world_bounds(glm::vec3& lo, glm::vec3& hi) const;
 };

@@ -9,9 +9,9 @@
 
 #include "core/vec3_conversion.h"
 #include "io/image_io.h"
+#include "scene/framing.h"
 #include "scene/json_reader.h"
 #include "scene/option_ranges.h"
-#include "scene/framing.h"
 #include "scene/primitives.h"
 
 namespace facet {
@@ -139,8 +139,9 @@ constexpr ValueRange kGridSize{ValueRange::kIntegers, 3, 4096};
 
 void read_camera(const SceneFileReader& r, const JsonNode& node, Camera& camera,
                  Diagnostics& diagnostics) {
-  r.expect_keys(node, "\"camera\"",
-                {"position", "look_at", "up", "projection", "fov_y", "ortho_height", "near", "far"});
+  r.expect_keys(
+      node, "\"camera\"",
+      {"position", "look_at", "up", "projection", "fov_y", "ortho_height", "near", "far"});
   camera.position = to_vec3_array(r.vec3(node, "position", to_glm_vec3(camera.position)));
   camera.look_at = to_vec3_array(r.vec3(node, "look_at", to_glm_vec3(camera.look_at)));
   camera.up = to_vec3_array(r.vec3(node, "up", to_glm_vec3(camera.up)));
@@ -150,8 +151,7 @@ void read_camera(const SceneFileReader& r, const JsonNode& node, Camera& camera,
   camera.near_plane = r.ranged(node, kNearPlane, camera.near_plane);
   camera.far_plane = r.ranged(node, kFarPlane, camera.far_plane);
   if (const auto error = camera_error(camera)) r.fail(node, *error);
-  if (const auto warning = fix_parallel_up(camera))
-    diagnostics.warn(r.file(), node.line, *warning);
+  if (const auto warning = fix_parallel_up(camera)) diagnostics.warn(r.file(), node.line, *warning);
 }
 
 void read_image(const SceneFileReader& r, const JsonNode& node, RenderOptions& options,

@@ -27,7 +27,6 @@ std::unique_ptr<SceneData> make_demo_scene(const LoadOptions& options);
 // Throws LimitError when a scene of `triangles` is over limits.max_triangles.
 void check_triangle_limit(uint64_t triangles, const std::string& file, const Limits& limits);
 
-
 // Adds textures and materials to a SceneData under construction, decoding each image once.
 class SceneBuilder {
  public:

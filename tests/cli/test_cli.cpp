@@ -292,9 +292,9 @@ TEST_F(CliTest, OutOfRangeFlagAndSceneKeySayTheSame) {
     const std::string message = std::string("\"") + c.key + "\" must be " + c.expected + "\n";
     // A camera value is named by the flag that gave it (SPEC §2's degenerate cameras).
     const bool camera = std::string(c.key) == "fov_y";
-    expect_input_error({"render", "demo", "-o", "out.png", "--size", "8x8", c.flag, c.value},
-                       "error: " + (camera ? std::string(c.flag) + " must be " + c.expected + "\n"
-                                           : message));
+    expect_input_error(
+        {"render", "demo", "-o", "out.png", "--size", "8x8", c.flag, c.value},
+        "error: " + (camera ? std::string(c.flag) + " must be " + c.expected + "\n" : message));
     const std::string block = camera ? "camera" : "render";
     write("scene.json",
           "{\n  \"" + block + "\": {\n    \"" + c.key + "\": " + c.value + "\n  }\n}\n");
@@ -746,7 +746,8 @@ TEST_F(CliTest, DegenerateCamerasAreRefusedWhereTheyCameFrom) {
   const std::vector<std::pair<std::string, std::string>> scenes = {
       {"{\n  \"camera\": {\"position\": [1, 2, 3],\n             \"look_at\": [1, 2, 3]}\n}\n",
        "error: scene.json:2: \"position\" and \"look_at\" are the same point"},
-      {"{\n\n  \"camera\": {\"up\": [0, 0, 0]}\n}\n", "error: scene.json:3: \"up\" must not be zero"},
+      {"{\n\n  \"camera\": {\"up\": [0, 0, 0]}\n}\n",
+       "error: scene.json:3: \"up\" must not be zero"},
       {"{\n  \"camera\": {\"near\": 2, \"far\": 1}\n}\n",
        "error: scene.json:2: \"far\" must be greater than \"near\""},
       {"{\n  \"camera\": {\"projection\": \"orthographic\", \"ortho_height\": 0}\n}\n",
