@@ -1,0 +1,13 @@
+// The exact sRGB decoding function (IEC 61966-2-1) for 8-bit codes, for every loader that reads
+// sRGB-encoded 8-bit colours (textures, PLY vertex colours).
+#pragma once
+
+#include <cstdint>
+
+namespace facet {
+
+// The linear value of an 8-bit sRGB code: code/255 through the piecewise sRGB curve
+// (linear below 0.04045, the 2.4 power above), computed in double and tabulated once.
+float srgb_code_to_linear(uint8_t code);
+
+}  // namespace facet
