@@ -66,7 +66,7 @@ void add_limit_option(CLI::App& app, const char* name, uint64_t& limit, const ch
 
 void add_render_flags(CLI::App& app, RenderFlags& f) {
   app.add_option("INPUT", f.input,
-                 "scene (.json), model (.obj), or \"demo\" for the built-in scene")
+                 "scene (.json), model (.obj, .ply, .stl), or \"demo\" for the built-in scene")
       ->required();
   app.add_option("--size", f.size, "image size WxH");
   app.add_option("--msaa", f.msaa, "MSAA samples per pixel: 1, 2, 4 or 8");

@@ -21,8 +21,10 @@ Scene Scene::load(const std::string& path, const LoadOptions& options) {
   std::string extension = std::filesystem::path(path).extension().string();
   for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
   if (extension == ".json") return Scene(load_scene_file(path, options));
-  if (extension == ".obj") return Scene(load_bare_model(path, options));
-  throw InputError(path, 0, "unknown input type (expected a .json scene or an .obj model)");
+  if (extension == ".obj" || extension == ".ply" || extension == ".stl")
+    return Scene(load_bare_model(path, options));
+  throw InputError(path, 0,
+                   "unknown input type (expected a .json scene or an .obj, .ply or .stl model)");
 }
 
 Scene Scene::demo(const LoadOptions& options) {

@@ -3,6 +3,8 @@
 #include <filesystem>
 
 #include "io/image_io.h"
+#include "io/ply_loader.h"
+#include "io/stl_loader.h"
 #include "scene/primitives.h"
 #include "scene/scene_loader.h"
 
@@ -103,16 +105,24 @@ std::shared_ptr<const MeshGeometry> SceneBuilder::primitive(
 const SceneBuilder::LoadedModel& SceneBuilder::model(const std::string& path, NormalsMode mode) {
   auto key = std::make_pair(path, int(mode));
   if (auto it = models_.find(key); it != models_.end()) return it->second;
-  // OBJ is the one model format so far; anything else (a scene naming itself as its mesh, an
-  // image) would otherwise be parsed as OBJ and read as nothing but unknown statements.
+  // The loader goes by the extension; anything else (a scene naming itself as its mesh, an
+  // image) is refused by name rather than parsed as a model and read as nonsense.
   std::string extension = std::filesystem::path(path).extension().string();
   for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
-  if (extension != ".obj")
-    throw InputError(path, 0, "unknown model type \"" + extension + "\" (expected an .obj model)");
-  MeshFile obj = load_obj(path, options_.limits, diagnostics_);
+  MeshFile file;
+  if (extension == ".obj") {
+    file = load_obj(path, options_.limits, diagnostics_);
+  } else if (extension == ".ply") {
+    file = load_ply(path, options_.limits, diagnostics_);
+  } else if (extension == ".stl") {
+    file = load_stl(path, options_.limits, diagnostics_);
+  } else {
+    throw InputError(path, 0,
+                     "unknown model type \"" + extension + "\" (expected .obj, .ply or .stl)");
+  }
   LoadedModel loaded;
-  loaded.geometry = std::make_shared<MeshGeometry>(build_mesh(obj, mode));
-  loaded.materials = std::move(obj.materials);
+  loaded.geometry = std::make_shared<MeshGeometry>(build_mesh(file, mode));
+  loaded.materials = std::move(file.materials);
   ++scene_.mesh_files;
   return models_[key] = std::move(loaded);
 }
