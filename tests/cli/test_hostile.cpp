@@ -261,6 +261,39 @@ std::vector<Case> hostile_cases(const fs::path& root) {
       },
       {"m.obj"}, "m.mtl:2: ");
 
+  // ---- PLY and STL, bare models -----------------------------------------------------------
+  const std::string ply_header =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 1\nproperty list int int "
+      "vertex_indices\nend_header\n";
+  const std::string ply_vertices(36, '\0');
+  Bytes ply_faces;
+  put_u32_le(ply_faces, 3);
+  for (uint32_t i = 0; i < 3; ++i) put_u32_le(ply_faces, i);
+  add("ply truncated in a face", file("m.ply", ply_header + ply_vertices + ply_faces.substr(0, 10)),
+      {"m.ply"}, "m.ply: ");
+  Bytes ply_huge_list;
+  put_u32_le(ply_huge_list, 0x7FFFFFFF);
+  add("ply face of 2^31 corners", file("m.ply", ply_header + ply_vertices + ply_huge_list),
+      {"m.ply"}, "m.ply: ");
+  Bytes ply_huge = ply_header + ply_vertices + ply_faces;
+  ply_huge.replace(ply_huge.find("vertex 3"), 8, "vertex 1099511627776");
+  add("ply header claiming 2^40 vertices", file("m.ply", ply_huge), {"m.ply"}, "m.ply:3: ");
+  Bytes stl(80, ' ');
+  put_u32_le(stl, 0xFFFFFFFF);
+  add("stl binary claiming 2^32-1 facets", file("m.stl", stl + Bytes(100, '\0')), {"m.stl"},
+      "m.stl: ");
+  Bytes stl_101 = "solid but binary" + Bytes(64, ' ');
+  put_u32_le(stl_101, 101);
+  stl_101 += Bytes(50 * 101, '\0');
+  add("stl 101 facets over --max-triangles 100", file("m.stl", stl_101),
+      {"m.stl", "--max-triangles", "100"}, "m.stl: ");
+  add("stl ascii without endsolid",
+      file("m.stl",
+           "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+           "vertex 0 1 0\nendloop\nendfacet\n"),
+      {"m.stl"}, "m.stl:8: ");
+
   // ---- scene JSON -------------------------------------------------------------------------
   const Bytes scene =
       "{\n  \"camera\": {\"position\": [0, 1, 4]},\n  \"objects\": [{\"primitive\": "
