@@ -1,6 +1,7 @@
-// Fuzz targets for the loaders: OBJ and MTL text, the TGA, PNG and JPEG/BMP decoders, and the
-// scene JSON. The text ones parse from memory (no file per input) with the fixture folder as
-// the file's home, so mtllib, map_* and mesh paths resolve to the fixture's small files.
+// Fuzz targets for the loaders: OBJ and MTL text, PLY and STL (text or binary), the TGA, PNG and
+// JPEG/BMP decoders, and the scene JSON. The text ones parse from memory (no file per input) with
+// the fixture folder as the file's home, so mtllib, map_* and mesh paths resolve to the fixture's
+// small files.
 #include <string>
 #include <string_view>
 
@@ -8,6 +9,8 @@
 #include "fuzz_targets.h"
 #include "io/image_io.h"
 #include "io/obj_loader.h"
+#include "io/ply_loader.h"
+#include "io/stl_loader.h"
 #include "scene/mesh_builder.h"
 #include "scene/scene_loader.h"
 
@@ -34,6 +37,19 @@ int guarded(Body body) {
   return 0;
 }
 
+// A mesh loader from memory, then the mesh built in the normals mode the size picks (each reads
+// the corners differently; PLY's normal and UV indices are its vertex indices).
+template <typename Parse>
+int mesh_target(const uint8_t* data, size_t size, const char* name, Parse parse) {
+  return guarded([&] {
+    const Limits limits = fuzz_limits();
+    Diagnostics diagnostics(strict_for(size));
+    const std::string_view bytes(reinterpret_cast<const char*>(data), size);
+    const MeshFile model = parse(bytes, in_fixture(name), limits, diagnostics);
+    build_mesh(model, NormalsMode(size / 2 % 3));
+  });
+}
+
 }  // namespace
 
 int obj(const uint8_t* data, size_t size) {
@@ -46,6 +62,14 @@ int obj(const uint8_t* data, size_t size) {
     const NormalsMode mode = NormalsMode(size / 2 % 3);
     build_mesh(model, mode);
   });
+}
+
+int ply(const uint8_t* data, size_t size) {
+  return mesh_target(data, size, "fuzz.ply", parse_ply);
+}
+
+int stl(const uint8_t* data, size_t size) {
+  return mesh_target(data, size, "fuzz.stl", parse_stl);
 }
 
 int mtl(const uint8_t* data, size_t size) {

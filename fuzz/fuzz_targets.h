@@ -14,6 +14,8 @@
 namespace facet::fuzz {
 
 int obj(const uint8_t* data, size_t size);       // OBJ text, with a fixed a.mtl beside it
+int ply(const uint8_t* data, size_t size);       // PLY (ASCII or binary), parse_ply + build_mesh
+int stl(const uint8_t* data, size_t size);       // STL (ASCII or binary), parse_stl + build_mesh
 int mtl(const uint8_t* data, size_t size);       // MTL text parsed, map paths sandbox-checked
 int tga(const uint8_t* data, size_t size);       // decode_tga
 int png(const uint8_t* data, size_t size);       // decode_png (libspng)
@@ -25,9 +27,9 @@ struct Target {
   const char* name;  // the folder name under fuzz/corpus/ and fuzz/regressions/
   int (*run)(const uint8_t* data, size_t size);
 };
-inline constexpr Target kTargets[] = {{"obj", obj},          {"mtl", mtl}, {"tga", tga},
-                                      {"png", png},          {"stb", stb}, {"scene", scene},
-                                      {"pipeline", pipeline}};
+inline constexpr Target kTargets[] = {{"obj", obj}, {"ply", ply},     {"stl", stl},
+                                      {"mtl", mtl}, {"tga", tga},     {"png", png},
+                                      {"stb", stb}, {"scene", scene}, {"pipeline", pipeline}};
 
 // Limits small enough that no input can make a target allocate more than a few tens of MiB or run
 // for more than a few milliseconds, and a sandbox (the fixture folder) that keeps every read

@@ -5,6 +5,7 @@ do not show (every TGA type, PNG colour types and bit depths, BMP, scene keys, p
 Run from anywhere; rerunning rewrites the same files. Keep the total well under 1 MB."""
 import os
 import random
+import re
 import shutil
 import struct
 import subprocess
@@ -56,6 +57,166 @@ put("mtl", "hand_all_keys.mtl",
     "map_Bump -bm 1.5 t.png\nbump t.tga -bm 2\nnorm t.png\nnewmtl n\nd -halo 0.5\n"
     "map_Kd missing.tga\nnewmtl m\nunknown 1\n")
 put("mtl", "hand_escape.mtl", "newmtl a\nmap_Kd my\\ file.tga\nmap_Kd ..\\t.tga\nmap_Kd ../../etc/passwd\n")
+
+# ---- PLY / STL -------------------------------------------------------------------------------
+TETRA = [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.25, 0.25, 1.0)]
+TETRA_FACES = [(0, 2, 1), (0, 1, 3), (1, 2, 3), (2, 0, 3)]
+
+
+def ply_header(fmt, vertex_props, faces=4, face_props="property list uchar int vertex_indices\n",
+               extra=""):
+    return ("ply\nformat %s 1.0\ncomment fuzz seed\nelement vertex 4\n%selement face %d\n%s%s"
+            "end_header\n" % (fmt, vertex_props, faces, face_props, extra)).encode()
+
+
+XYZ = "property float x\nproperty float y\nproperty float z\n"
+put("ply", "ascii_tetra.ply", ply_header("ascii", XYZ) + "".join(
+    "%g %g %g\n" % v for v in TETRA).encode() + "".join(
+    "3 %d %d %d\n" % f for f in TETRA_FACES).encode())
+put("ply", "ascii_attributes.ply", ply_header(
+    "ascii", XYZ + "property float nx\nproperty float ny\nproperty float nz\nproperty float s\n"
+    "property float t\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+    "property uchar alpha\n", faces=2,
+    extra="element edge 1\nproperty list uchar int vertex_indices\nproperty uchar flags\n") +
+    b"0 0 0 0 0 1 0 0 255 0 0 255\n1 0 0 0 0 1 1 0 0 255 0 128\n1 1 0 0 0 1 1 1 0 0 255 0\n"
+    b"0 1 0 0 0 1 0 1 128 128 128 7\n4 0 1 2 3\n3 0 2 3\n2 0 1 9\n")
+put("ply", "ascii_crlf_float_colours.ply", ply_header(
+    "ascii", XYZ + "property double r\nproperty double g\nproperty double b\n", faces=1,
+    face_props="property list int uint vertex_index\n").replace(b"\n", b"\r\n") +
+    b"0 0 0 0.5 0.25 1\r\n1 0 0 0 0 0\r\n0 1 0 1 1 1\r\n0 0 1 2 0 0\r\n3 0 1 2\r\n")
+put("ply", "ascii_errors.ply", ply_header("ascii", XYZ, faces=3) +
+    b"0 0 0\n1 nan 0\n0 1 0 7\n1e39 0 0\n2 0 1\n-1 0 1 2\n3 0 1 99\ntrailing\n")
+
+
+def binary_ply(name, fmt, order):
+    props = XYZ + "property float nx\nproperty float ny\nproperty float nz\n" \
+        "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+    body = b""
+    for x, y, z in TETRA:
+        body += struct.pack(order + "6f3B", x, y, z, 0.0, 0.0, 1.0, 200, 100, 50)
+    for f in TETRA_FACES:
+        body += struct.pack(order + "B3i", 3, *f)
+    put("ply", name, ply_header(fmt, props) + body)
+
+
+binary_ply("binary_le.ply", "binary_little_endian", "<")
+binary_ply("binary_be.ply", "binary_big_endian", ">")
+# Doubles, ushort indices, a quad, an unknown element with lists before the vertices.
+body = struct.pack(">B2i", 2, 7, 8)
+for x, y, z in TETRA:
+    body += struct.pack(">3df", x, y, z, 0.5)
+body += struct.pack(">B4H", 4, 0, 1, 2, 3) + struct.pack(">B3H", 3, 0, 2, 3)
+put("ply", "binary_be_doubles_lists.ply",
+    b"ply\nformat binary_big_endian 1.0\nelement camera 1\nproperty list uchar int tags\n"
+    b"element vertex 4\nproperty double x\nproperty double y\nproperty double z\n"
+    b"property float confidence\nelement face 2\nproperty list uchar ushort vertex_indices\n"
+    b"end_header\n" + body)
+put("ply", "binary_huge_counts.ply",
+    b"ply\nformat binary_little_endian 1.0\nelement vertex 1099511627776\n" + XYZ.encode() +
+    b"element face 4294967295\nproperty list int int vertex_indices\nend_header\n" +
+    struct.pack("<i", -1) * 8)
+
+
+def ply_asset(rel):
+    """A shared PLY reduced to its first faces and the vertices they use (renumbered in order of
+    first use), the header's counts rewritten to match, so that the seed is well-formed and
+    under CUT bytes (these files have fixed-size vertex records and 'list uchar int' faces)."""
+    p = ASSETS / rel
+    if not p.is_file():
+        return
+    data = p.read_bytes()
+    end = data.index(b"end_header\n") + len(b"end_header\n")
+    header = data[:end].decode()
+    fmt = header.split("format ")[1].split()[0]
+    count = int(header.split("element vertex")[1].split()[0])
+    faces = int(header.split("element face")[1].split()[0])
+    ascii = fmt == "ascii"
+    order = "<" if fmt == "binary_little_endian" else ">"
+    if ascii:
+        lines = data[end:].split(b"\n")
+        records = [line + b"\n" for line in lines[:count]]
+        face_list = [[int(t) for t in line.split()[1:]] for line in lines[count:count + faces]]
+    else:
+        props = header.split("element vertex")[1].split("element face")[0]
+        record = 4 * props.count("property float") + props.count("property uchar")
+        records = [data[end + record * k:end + record * (k + 1)] for k in range(count)]
+        face_list, at = [], end + record * count
+        for _ in range(faces):
+            n = data[at]
+            face_list.append(list(struct.unpack_from(order + "%di" % n, data, at + 1)))
+            at += 1 + 4 * n
+    used, body_v, body_f, kept = {}, b"", b"", 0
+    for face in face_list:
+        new = [v for v in dict.fromkeys(face) if v not in used]
+        extra_v = sum(len(records[v]) for v in new)
+        index = lambda v: used[v] if v in used else len(used) + new.index(v)
+        corners = [index(v) for v in face]
+        f = (("%d " % len(face)) + " ".join(map(str, corners)) + "\n").encode() if ascii else \
+            struct.pack(order + "B%di" % len(face), len(face), *corners)
+        if len(header) + 40 + len(body_v) + extra_v + len(body_f) + len(f) > CUT:
+            break
+        for v in new:
+            used[v] = len(used)
+            body_v += records[v]
+        body_f += f
+        kept += 1
+    header = re.sub(r"element vertex +[0-9]+", "element vertex %d" % len(used), header)
+    header = re.sub(r"element face +[0-9]+", "element face %d" % kept, header)
+    put("ply", p.name, header.encode() + body_v + body_f)
+
+
+for name in ["ply_scans/frag_115.ply", "ply_scans/screwdriver.ply",
+             "ply_stanford_bunny/bun_zipper_res4.ply"]:
+    ply_asset(name)
+
+STL_FACET = "facet normal 0 0 1\n outer loop\n  vertex %s\n  vertex %s\n  vertex %s\n endloop\nendfacet\n"
+
+
+def ascii_stl(name="seed"):
+    out = "solid %s\n" % name
+    for f in TETRA_FACES:
+        out += STL_FACET % tuple("%g %g %g" % TETRA[i] for i in f)
+    return out + "endsolid %s\n" % name
+
+
+def binary_stl(header=b"binary STL fuzz seed", facets=None):
+    facets = facets if facets is not None else [[TETRA[i] for i in f] for f in TETRA_FACES]
+    out = header.ljust(80, b" ") + struct.pack("<I", len(facets))
+    for corners in facets:
+        out += struct.pack("<3f", 0, 0, 0)
+        for c in corners:
+            out += struct.pack("<3f", *c)
+        out += struct.pack("<H", 0x2020)
+    return out
+
+
+put("stl", "ascii_tetra.stl", ascii_stl())
+put("stl", "ascii_crlf_no_final_newline.stl", ascii_stl().replace("\n", "\r\n").rstrip())
+put("stl", "ascii_two_solids_upper.stl", ascii_stl("a") + ascii_stl().upper())
+put("stl", "ascii_errors.stl", "solid e\nfacet normal nan 0 0\nouter loop\nvertex 0 0 0\n"
+    "vertex 1 0\nvertex 1 1 1 1\nendfacet\nendsolid\ngarbage\n")
+put("stl", "binary_tetra.stl", binary_stl())
+put("stl", "binary_solid_header.stl", binary_stl(b"solid looks like text"))
+put("stl", "binary_count_mismatch.stl", binary_stl()[:-7])
+
+
+def stl_asset(rel, facets=60):
+    """The first facets of a shared STL, still well-formed: a binary one with its count
+    rewritten, an ASCII one cut after a whole facet and closed with endsolid."""
+    p = ASSETS / rel
+    if not p.is_file():
+        return
+    data = p.read_bytes()
+    if len(data) >= 84 and len(data) == 84 + 50 * struct.unpack_from("<I", data, 80)[0]:
+        put("stl", p.name, data[:80] + struct.pack("<I", facets) + data[84:84 + 50 * facets])
+    else:
+        text = data[:CUT - 16]
+        put("stl", p.name, text[:text.rindex(b"endfacet") + 8] + b"\r\nendsolid\r\n")
+
+
+for name in ["stl_models/teapot.stl", "stl_models/idler_riser.STL",
+             "stl_models/1002_tray_bottom.STL"]:
+    stl_asset(name)
 
 # ---- TGA -------------------------------------------------------------------------------------
 def tga(image_type, bits, w, h, pixels, descriptor=0, cmap=b"", cmap_bits=0, first=0, ident=b""):

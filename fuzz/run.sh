@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-20}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(obj mtl tga png stb scene pipeline)
+[ ${#targets[@]} -gt 0 ] || targets=(obj ply stl mtl tga png stb scene pipeline)
 build=${FACET_FUZZ_BUILD:-build/fuzz}
 
 scripts/install-deps.sh clang libclang-rt-14-dev
@@ -25,7 +25,8 @@ if ! { [ -f "$build/build.ninja" ] ||
   exit 1
 fi
 
-declare -A dictionary=([obj]=fuzz/obj.dict [mtl]=fuzz/obj.dict [scene]=fuzz/scene.dict)
+declare -A dictionary=([obj]=fuzz/obj.dict [mtl]=fuzz/obj.dict [ply]=fuzz/ply.dict
+                       [stl]=fuzz/stl.dict [scene]=fuzz/scene.dict)
 for target in "${targets[@]}"; do
   found="$build/corpus/$target"
   artifacts="$build/artifacts/$target/"
