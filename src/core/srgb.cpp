@@ -3,23 +3,17 @@
 #include <cmath>
 
 namespace facet {
-namespace {
 
-struct SrgbTable {
-  float to_linear[256];
-  SrgbTable() {
+const std::array<float, 256>& srgb_decode_table() {
+  static const std::array<float, 256> table = [] {
+    std::array<float, 256> t{};
     for (int i = 0; i < 256; ++i) {
       const double c = i / 255.0;
-      to_linear[i] = float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+      t[size_t(i)] = float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
     }
-  }
-};
-
-}  // namespace
-
-float srgb_code_to_linear(uint8_t code) {
-  static const SrgbTable table;
-  return table.to_linear[code];
+    return t;
+  }();
+  return table;
 }
 
 }  // namespace facet

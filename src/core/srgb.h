@@ -2,12 +2,17 @@
 // sRGB-encoded 8-bit colours (textures, PLY vertex colours).
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 namespace facet {
 
-// The linear value of an 8-bit sRGB code: code/255 through the piecewise sRGB curve
-// (linear below 0.04045, the 2.4 power above), computed in double and tabulated once.
-float srgb_code_to_linear(uint8_t code);
+// The linear value of each 8-bit sRGB code: code/255 through the piecewise sRGB curve (linear
+// below 0.04045, the 2.4 power above), computed in double once.
+const std::array<float, 256>& srgb_decode_table();
+
+inline float srgb_code_to_linear(uint8_t code) {
+  return srgb_decode_table()[code];
+}
 
 }  // namespace facet

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "core/srgb.h"
 #include "io/image_io.h"
 #include "io/ply_loader.h"
 #include "io/stl_loader.h"
@@ -11,19 +12,8 @@
 namespace facet {
 namespace {
 
-// The exact sRGB decoding function (IEC 61966-2-1), tabulated for the 256 8-bit codes.
-struct SrgbTable {
-  float to_linear[256];
-  SrgbTable() {
-    for (int i = 0; i < 256; ++i) {
-      double c = i / 255.0;
-      to_linear[i] = float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
-    }
-  }
-};
-
 Texture texture_from_image(const Image8& image, const std::string& path, bool srgb) {
-  static const SrgbTable table;
+  const std::array<float, 256>& to_linear = srgb_decode_table();
   Texture texture;
   texture.path = path;
   texture.has_alpha = image.channels == 2 || image.channels == 4;
@@ -31,7 +21,7 @@ Texture texture_from_image(const Image8& image, const std::string& path, bool sr
   base.width = image.width;
   base.height = image.height;
   base.texels.resize(size_t(image.width) * image.height);
-  auto colour = [&](uint8_t v) { return srgb ? table.to_linear[v] : v / 255.0f; };
+  auto colour = [&](uint8_t v) { return srgb ? to_linear[v] : v / 255.0f; };
   for (int y = 0; y < image.height; ++y) {
     // Image rows are top first; texture rows bottom first (UV origin at the bottom left).
     const uint8_t* row = &image.pixels[size_t(image.height - 1 - y) * image.width * image.channels];
