@@ -2,26 +2,18 @@
 #include <cmath>
 #include <filesystem>
 
+#include "core/srgb.h"
 #include "io/image_io.h"
+#include "io/ply_loader.h"
+#include "io/stl_loader.h"
 #include "scene/primitives.h"
 #include "scene/scene_loader.h"
 
 namespace facet {
 namespace {
 
-// The exact sRGB decoding function (IEC 61966-2-1), tabulated for the 256 8-bit codes.
-struct SrgbTable {
-  float to_linear[256];
-  SrgbTable() {
-    for (int i = 0; i < 256; ++i) {
-      double c = i / 255.0;
-      to_linear[i] = float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
-    }
-  }
-};
-
 Texture texture_from_image(const Image8& image, const std::string& path, bool srgb) {
-  static const SrgbTable table;
+  const std::array<float, 256>& to_linear = srgb_decode_table();
   Texture texture;
   texture.path = path;
   texture.has_alpha = image.channels == 2 || image.channels == 4;
@@ -29,7 +21,7 @@ Texture texture_from_image(const Image8& image, const std::string& path, bool sr
   base.width = image.width;
   base.height = image.height;
   base.texels.resize(size_t(image.width) * image.height);
-  auto colour = [&](uint8_t v) { return srgb ? table.to_linear[v] : v / 255.0f; };
+  auto colour = [&](uint8_t v) { return srgb ? to_linear[v] : v / 255.0f; };
   for (int y = 0; y < image.height; ++y) {
     // Image rows are top first; texture rows bottom first (UV origin at the bottom left).
     const uint8_t* row = &image.pixels[size_t(image.height - 1 - y) * image.width * image.channels];
@@ -103,16 +95,24 @@ std::shared_ptr<const MeshGeometry> SceneBuilder::primitive(
 const SceneBuilder::LoadedModel& SceneBuilder::model(const std::string& path, NormalsMode mode) {
   auto key = std::make_pair(path, int(mode));
   if (auto it = models_.find(key); it != models_.end()) return it->second;
-  // OBJ is the one model format so far; anything else (a scene naming itself as its mesh, an
-  // image) would otherwise be parsed as OBJ and read as nothing but unknown statements.
+  // The loader goes by the extension; anything else (a scene naming itself as its mesh, an
+  // image) is refused by name rather than parsed as a model and read as nonsense.
   std::string extension = std::filesystem::path(path).extension().string();
   for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
-  if (extension != ".obj")
-    throw InputError(path, 0, "unknown model type \"" + extension + "\" (expected an .obj model)");
-  MeshFile obj = load_obj(path, options_.limits, diagnostics_);
+  MeshFile file;
+  if (extension == ".obj") {
+    file = load_obj(path, options_.limits, diagnostics_);
+  } else if (extension == ".ply") {
+    file = load_ply(path, options_.limits, diagnostics_);
+  } else if (extension == ".stl") {
+    file = load_stl(path, options_.limits, diagnostics_);
+  } else {
+    throw InputError(path, 0,
+                     "unknown model type \"" + extension + "\" (expected .obj, .ply or .stl)");
+  }
   LoadedModel loaded;
-  loaded.geometry = std::make_shared<MeshGeometry>(build_mesh(obj, mode));
-  loaded.materials = std::move(obj.materials);
+  loaded.geometry = std::make_shared<MeshGeometry>(build_mesh(file, mode));
+  loaded.materials = std::move(file.materials);
   ++scene_.mesh_files;
   return models_[key] = std::move(loaded);
 }
