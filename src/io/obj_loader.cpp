@@ -885,41 +885,16 @@ class ObjParser {
     parse_mtl(text, mtl_path, diagnostics_, model_.materials, material_names_);
   }
 
-  // Each polygon's fan (face()) replaced by its triangulation where that differs: the same
-  // n - 2 triangles' slots, so materials and counts stay as they are.
+  // Each polygon's fan (face()) replaced by its triangulation where that differs.
   void triangulate_polygons() {
-    std::vector<MeshCorner> polygon;
-    std::vector<glm::vec3> points;
-    std::vector<uint32_t> triangles;
-    for (const Polygon& face : polygons_) {
-      // The fan (c0 c1 c2) (c0 c2 c3) … holds the corners in order: c0, c1, then each third.
-      const MeshCorner* fan = &model_.corners[face.first_corner];
-      polygon.assign({fan[0], fan[1]});
-      for (uint32_t t = 0; t + 2 < face.corners; ++t) polygon.push_back(fan[t * 3 + 2]);
-      points.clear();
-      for (const MeshCorner& corner : polygon) points.push_back(model_.positions[corner.position]);
-      triangles.clear();
-      switch (triangulate_polygon(points.data(), points.size(), triangles)) {
-        case Triangulation::kFan:
-          continue;
-        case Triangulation::kFanTooLarge:
-          diagnostics_.warn(path_, face.line,
-                            fmt::format("a face of {} corners is not convex: fan-triangulated "
-                                        "(facet clips ears of faces up to {} corners)",
-                                        face.corners, kMaxEarClippedCorners));
-          continue;
-        case Triangulation::kEarClipped:
-          for (size_t i = 0; i < triangles.size(); ++i)
-            model_.corners[face.first_corner + i] = polygon[triangles[i]];
-      }
-    }
+    FanScratch scratch;
+    for (const FanFace& face : polygons_)
+      if (triangulate_fan(face, model_, scratch) == Triangulation::kFanTooLarge)
+        diagnostics_.warn(path_, face.where,
+                          fmt::format("a face of {} corners is not convex: fan-triangulated "
+                                      "(facet clips ears of faces up to {} corners)",
+                                      face.corners, kMaxEarClippedCorners));
   }
-
-  struct Polygon {
-    size_t first_corner;  // of its first triangle in model_.corners
-    uint32_t corners;
-    int line;
-  };
 
   struct UsedName {
     std::string name;
@@ -934,7 +909,7 @@ class ObjParser {
   Counts counts_;
   MeshFile model_;
   std::vector<MeshCorner> face_;                     // reused: no allocation per face
-  std::vector<Polygon> polygons_;                    // the faces of more than 3 corners
+  std::vector<FanFace> polygons_;                    // the faces of more than 3 corners
   std::vector<UsedName> used_names_;                 // in order of first use: a slot each
   std::unordered_map<std::string, int> used_slots_;  // the slot of each used name
   MaterialNames material_names_;                     // of model_.materials

@@ -17,6 +17,7 @@
 
 #include "core/srgb.h"
 #include "io/image_io.h"
+#include "io/polygon_triangulation.h"
 #include "io/text_tokens.h"
 
 namespace facet {
@@ -554,6 +555,12 @@ class PlyParser {
       BinaryReader reader(bytes_, header_.data_offset, big, path_);
       read_elements(reader);
     }
+    FanScratch scratch;
+    for (const FanFace& face : polygons_)
+      if (triangulate_fan(face, model_, scratch) == Triangulation::kFanTooLarge)
+        warn_at(0, fmt::format("face {}: {} corners and not convex: fan-triangulated (facet "
+                               "clips ears of faces up to {} corners)",
+                               face.where, face.corners, kMaxEarClippedCorners));
     model_.triangle_material.assign(model_.corners.size() / 3, -1);
     model_.object_count = model_.corners.empty() ? 0 : 1;
     return std::move(model_);
@@ -865,8 +872,9 @@ class PlyParser {
           c.uv = layout_.uvs ? c.position : -1;
           return c;
         };
-        // A fan around the first corner: exact for the convex polygons scanners and
-        // exporters write.
+        // A fan around the first corner for now, exact for the convex polygons scanners and
+        // exporters write; the others are cut once every vertex is read (triangulate_fan).
+        if (count > 3) polygons_.push_back({model_.corners.size(), uint32_t(count), int(r)});
         const MeshCorner first = corner();
         MeshCorner previous = corner();
         for (uint64_t k = 2; k < count; ++k) {
@@ -890,6 +898,7 @@ class PlyParser {
   Layout layout_;
   MeshFile model_;
   bool warned_color_range_ = false;
+  std::vector<FanFace> polygons_;  // the faces of more than 3 corners
 };
 
 }  // namespace

@@ -73,6 +73,23 @@ void clip_ears(const std::vector<Point>& p, std::vector<uint32_t>& triangles) {
 
 }  // namespace
 
+Triangulation triangulate_fan(const FanFace& face, MeshFile& model, FanScratch& scratch) {
+  const MeshCorner* fan = &model.corners[face.first_corner];
+  // The fan holds the corners in order: c0, c1, then each triangle's third.
+  scratch.polygon.assign({fan[0], fan[1]});
+  for (uint32_t t = 0; t + 2 < face.corners; ++t) scratch.polygon.push_back(fan[t * 3 + 2]);
+  scratch.points.clear();
+  for (const MeshCorner& corner : scratch.polygon)
+    scratch.points.push_back(model.positions[size_t(corner.position)]);
+  scratch.triangles.clear();
+  const Triangulation how =
+      triangulate_polygon(scratch.points.data(), scratch.points.size(), scratch.triangles);
+  if (how == Triangulation::kEarClipped)
+    for (size_t i = 0; i < scratch.triangles.size(); ++i)
+      model.corners[face.first_corner + i] = scratch.polygon[scratch.triangles[i]];
+  return how;
+}
+
 Triangulation triangulate_polygon(const glm::vec3* corners, size_t n,
                                   std::vector<uint32_t>& triangles) {
   if (n == 3) {

@@ -8,6 +8,8 @@
 #include <glm/vec3.hpp>
 #include <vector>
 
+#include "io/mesh_file.h"
+
 namespace facet {
 
 // Concave polygons with more corners than this are fanned instead (ear clipping takes time
@@ -26,5 +28,21 @@ enum class Triangulation {
 // well as ear clipping can, still into n - 2 triangles.
 Triangulation triangulate_polygon(const glm::vec3* corners, size_t n,
                                   std::vector<uint32_t>& triangles);
+
+// A face the loaders wrote as its fan (c0 c1 c2) (c0 c2 c3) … while reading (a face may come
+// before the vertices it names): where the fan is not triangulate_polygon's answer, those same
+// n - 2 triangles' slots are rewritten with it, so counts and materials stay as they are.
+struct FanFace {
+  size_t first_corner;  // of its first triangle, in MeshFile::corners
+  uint32_t corners;     // n > 3
+  int where;            // for the caller's message: a line or an element number
+};
+// Scratch kept between faces, so that a file of many quads allocates once.
+struct FanScratch {
+  std::vector<MeshCorner> polygon;
+  std::vector<glm::vec3> points;
+  std::vector<uint32_t> triangles;
+};
+Triangulation triangulate_fan(const FanFace& face, MeshFile& model, FanScratch& scratch);
 
 }  // namespace facet

@@ -17,6 +17,7 @@
 #include <limits>
 #include <map>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -341,14 +342,16 @@ TEST(PlyLoader, NormalsAndBigEndianDoubles) {
     EXPECT_EQ(m.normals[size_t(i)], glm::vec3(float(v[i][3]), float(v[i][4]), float(v[i][5])));
   }
   EXPECT_TRUE(std::signbit(m.positions[2].x));
-  // The quad, fanned from its first corner.
+  // The quad (not planar, and concave in its best-fit plane: ear-clipped), as two triangles
+  // whose corners carry their vertex's normal.
   ASSERT_EQ(m.corners.size(), 6u);
-  const int expected[6] = {0, 1, 2, 0, 2, 3};
-  for (int k = 0; k < 6; ++k) {
-    EXPECT_EQ(m.corners[size_t(k)].position, expected[k]);
-    EXPECT_EQ(m.corners[size_t(k)].normal, expected[k]);
-    EXPECT_EQ(m.corners[size_t(k)].uv, -1);
+  std::set<int> used;
+  for (const MeshCorner& c : m.corners) {
+    EXPECT_EQ(c.normal, c.position);
+    EXPECT_EQ(c.uv, -1);
+    used.insert(c.position);
   }
+  EXPECT_EQ(used, (std::set<int>{0, 1, 2, 3}));
 }
 
 TEST(PlyLoader, PolygonsAreFanTriangulatedAndIntTypesRead) {
