@@ -5,9 +5,12 @@
 // are probably wrong come with their warning. Expected values are hand computations.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -352,6 +355,139 @@ TEST(Cameras, BareModelDepthRangeFollowsTheCamera) {
     EXPECT_GT(covered_pixels(frame), 0) << eye[0] << "," << eye[1] << "," << eye[2];
     EXPECT_TRUE(stats.warnings.empty());
   }
+}
+
+}  // namespace
+}  // namespace facet
+
+namespace facet {
+namespace {
+
+// PLY vertex colours multiply the diffuse colour (SPEC §3 via issue 16): under ambient light 1
+// alone, L = 0.8 · decode(c) per channel, on the SIMD shade path (trilinear) and on the scalar
+// one (anisotropic filtering is not vectorised), and where two meshes are drawn only one of
+// which has colours, the other stays grey.
+TEST(VertexColours, MultiplyTheDiffuseColour) {
+  const std::string dir = test::scratch_dir("defaults_vertex_colours");
+  std::ofstream(dir + "/tri.ply")
+      << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+         "property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+         "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+         "-1 -1 0 255 128 0\n1 -1 0 255 128 0\n0 1 0 255 128 0\n3 0 1 2\n";
+  std::ofstream(dir + "/scene.json")
+      << R"({"ambient": [1, 1, 1], "image": {"width": 32, "height": 32},
+             "camera": {"position": [0, 0, 3]},
+             "objects": [{"mesh": "tri.ply"},
+                         {"primitive": "cube", "size": 0.2, "translate": [0.8, 0.8, 0]}]})";
+  const auto srgb8 = [](double linear) {
+    const double e =
+        linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1 / 2.4) - 0.055;
+    return int(std::floor(e * 255 + 0.5));
+  };
+  const double half = std::pow((128 / 255.0 + 0.055) / 1.055, 2.4);  // sRGB 128 decoded
+  for (TextureFilter filter : {TextureFilter::kTrilinear, TextureFilter::kAnisotropic}) {
+    SCOPED_TRACE(enum_name(filter));
+    Scene scene = Scene::load(dir + "/scene.json");
+    scene.options().filter = filter;
+    Renderer renderer;
+    Framebuffer frame;
+    renderer.render(scene, frame);
+    const uint8_t* centre = &frame.rgba8[(16 * 32 + 16) * 4];
+    EXPECT_EQ(int(centre[0]), srgb8(0.8));
+    EXPECT_EQ(int(centre[1]), srgb8(0.8 * half));
+    EXPECT_EQ(int(centre[2]), 0);
+    // The cube (pixel 24, 8 sees its front face at x 0.89, y 0.78): no colours, plain grey.
+    const uint8_t* cube = &frame.rgba8[(8 * 32 + 24) * 4];
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(int(cube[c]), srgb8(0.8)) << c;
+  }
+}
+
+}  // namespace
+}  // namespace facet
+
+namespace facet {
+namespace {
+
+// Acceptance 7: one mesh (positions only) as OBJ, ASCII PLY, binary little- and big-endian PLY,
+// ASCII and binary STL renders to the same bytes from each.
+TEST(ModelFormats, OneMeshRendersTheSameFromEveryFormat) {
+  // An octahedron squashed and turned so no face is axis-aligned, with awkward coordinates.
+  std::vector<std::array<float, 3>> v = {{1.1f, 0.13f, 0.2f},  {-0.9f, -0.1f, 0.05f},
+                                         {0.07f, 1.3f, -0.2f}, {0.1f, -1.21f, 0.3f},
+                                         {0.15f, 0.2f, 0.77f}, {-0.2f, 0.05f, -0.83f}};
+  const int faces[8][3] = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
+                           {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  const std::string dir = test::scratch_dir("defaults_formats");
+  auto text = [&](const std::string& name, const std::string& body) {
+    std::ofstream(dir + "/" + name, std::ios::binary) << body;
+    return dir + "/" + name;
+  };
+  auto put = [](std::string& out, const void* value, size_t size, bool big_endian) {
+    const char* bytes = static_cast<const char*>(value);
+    for (size_t i = 0; i < size; ++i) out += bytes[big_endian ? size - 1 - i : i];
+  };
+  std::ostringstream obj, ascii_ply, ascii_stl;
+  obj.precision(9);
+  ascii_ply.precision(9);
+  ascii_stl.precision(9);
+  ascii_ply << "ply\nformat ascii 1.0\nelement vertex 6\nproperty float x\nproperty float y\n"
+               "property float z\nelement face 8\nproperty list uchar int vertex_indices\n"
+               "end_header\n";
+  ascii_stl << "solid octahedron\n";
+  for (const auto& p : v) {
+    obj << "v " << p[0] << " " << p[1] << " " << p[2] << "\n";
+    ascii_ply << p[0] << " " << p[1] << " " << p[2] << "\n";
+  }
+  std::string binary_stl(80, ' ');
+  const uint32_t count = 8;
+  put(binary_stl, &count, 4, false);
+  std::string binary_ply[2];
+  for (int big = 0; big < 2; ++big) {
+    binary_ply[big] = std::string("ply\nformat binary_") + (big ? "big" : "little") +
+                      "_endian 1.0\nelement vertex 6\nproperty float x\nproperty float y\n"
+                      "property float z\nelement face 8\nproperty list uchar int vertex_indices\n"
+                      "end_header\n";
+    for (const auto& p : v)
+      for (float c : p) put(binary_ply[big], &c, 4, big);
+    for (const auto& f : faces) {
+      binary_ply[big] += char(3);
+      for (int i : f) put(binary_ply[big], &i, 4, big);
+    }
+  }
+  for (const auto& f : faces) {
+    obj << "f " << f[0] + 1 << " " << f[1] + 1 << " " << f[2] + 1 << "\n";
+    ascii_ply << "3 " << f[0] << " " << f[1] << " " << f[2] << "\n";
+    ascii_stl << " facet normal 0 0 0\n  outer loop\n";
+    const float zero[3] = {0, 0, 0};
+    put(binary_stl, zero, 12, false);
+    for (int i : f) {
+      ascii_stl << "   vertex " << v[i][0] << " " << v[i][1] << " " << v[i][2] << "\n";
+      put(binary_stl, v[i].data(), 12, false);
+    }
+    ascii_stl << "  endloop\n endfacet\n";
+    binary_stl += std::string(2, '\0');
+  }
+  ascii_stl << "endsolid octahedron\n";
+  const std::vector<std::string> paths = {
+      text("m.obj", obj.str()),           text("ascii.ply", ascii_ply.str()),
+      text("le.ply", binary_ply[0]),      text("be.ply", binary_ply[1]),
+      text("ascii.stl", ascii_stl.str()), text("binary.stl", binary_stl)};
+  Renderer renderer;
+  Framebuffer first, frame;
+  for (const std::string& path : paths) {
+    SCOPED_TRACE(path);
+    Scene scene = Scene::load(path);
+    scene.options().width = 96;
+    scene.options().height = 72;
+    scene.options().msaa = 4;
+    const FrameStats stats = renderer.render(scene, path == paths[0] ? first : frame);
+    EXPECT_EQ(stats.triangles_in, 8u);
+    if (path == paths[0]) continue;
+    EXPECT_TRUE(frame.rgba8 == first.rgba8) << "differs from the OBJ's picture";
+    EXPECT_TRUE(frame.depth == first.depth);
+  }
+  EXPECT_GT(std::count_if(first.depth.begin(), first.depth.end(), [](float d) { return d < 1; }),
+            500);
 }
 
 }  // namespace
