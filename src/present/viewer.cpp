@@ -17,6 +17,8 @@
 #include <filesystem>
 #include <memory>
 #include <mutex>
+#include <set>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -121,6 +123,7 @@ class Viewer {
   Framebuffer work_;
   Renderer renderer_;
   TextOverlay text_;
+  std::set<std::string> warned_;  // the frame warnings printed so far
 };
 
 void Viewer::render_loop() {
@@ -171,6 +174,11 @@ void Viewer::render_loop() {
       frame_ready_.notify_all();
       return;
     }
+
+    // A frame's warnings (nothing visible, no light) go to stderr, each text once: flying about
+    // would otherwise repeat them every frame.
+    for (const std::string& warning : stats.warnings)
+      if (warned_.insert(warning).second) fmt::print(stderr, "warning: {}\n", warning);
 
     const Clock::time_point done = Clock::now();
     // Only frames drawn one right after another say how fast the viewer can go; the first

@@ -161,6 +161,13 @@ TEST(PlyStlCli, HostileFilesExitTwoWithOneLineAndNoOutput) {
       "property float y\nproperty float z\nend_header\n" +
       std::string(100, '\x7f');
   const std::string stl = binary_stl();
+  const std::string triangle_ply =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  auto loop = [](const std::string& vertices) {
+    return "solid s\nfacet normal 0 0 1\nouter loop\n" + vertices +
+           "endloop\nendfacet\nendsolid s\n";
+  };
   const struct {
     std::string file, bytes, error;  // error: what stderr starts with after "error: "
   } cases[] = {
@@ -176,6 +183,34 @@ TEST(PlyStlCli, HostileFilesExitTwoWithOneLineAndNoOutput) {
        "endfacet\nendsolid s\n",
        "loop.stl:7: expected 'endloop' after the third vertex, found 'endfacet'"},
       {"empty.stl", "", "empty.stl: empty file"},
+      {"format.ply", "ply\nformat ascii 2.0\nelement vertex 0\nend_header\n",
+       "format.ply:2: unsupported PLY version '2.0'"},
+      {"noend.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n",
+       "noend.ply:4: the file ends inside the header"},
+      {"nan.ply", triangle_ply + "0 0 0\nnan 1 0\n0 1 0\n3 0 1 2\n",
+       "nan.ply:11: vertex 1: x is not a finite number"},
+      {"negative.ply", triangle_ply + "0 0 0\n1 0 0\n0 1 0\n-3 0 1 2\n",
+       "negative.ply:13: face 0: -3 is out of the range of a uchar"},
+      {"two.ply", triangle_ply + "0 0 0\n1 0 0\n0 1 0\n2 0 1\n",
+       "two.ply:13: face 0: a face needs at least 3 corners"},
+      {"type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n0\n",
+       "type.ply:4: unknown property type 'float128'"},
+      {"novertex.ply",
+       "ply\nformat ascii 1.0\nelement face 0\nproperty list uchar int vertex_indices\n"
+       "end_header\n",
+       "novertex.ply:5: the header declares no vertex element"},
+      {"noxyz.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float a\nend_header\n1\n",
+       "noxyz.ply:3: the vertex element has no 'x' property"},
+      {"vertex2.stl", loop("vertex 0 0\nvertex 1 0 0\nvertex 0 1 0\n"),
+       "vertex2.stl:4: 'vertex' takes 3 numbers, this line has 2"},
+      {"four.stl", loop("vertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nvertex 1 1 0\n"),
+       "four.stl:7: a loop with more than 3 vertices"},
+      {"inf.stl", loop("vertex 0 0 0\nvertex inf 0 0\nvertex 0 1 0\n"),
+       "inf.stl:5: 'inf' is not a finite number"},
+      {"short.stl",
+       std::string(80, ' ') + std::string("\x40\x42\x0f\0", 4) + std::string(100, '\0'),
+       "short.stl: neither ASCII STL (no 'solid') nor binary STL (84 + 50 × N bytes; this file "
+       "has N = 1000000 facets"},
   };
   const fs::path io = facet::test::scratch_dir("ply_stl_hostile.io");
   for (const auto& c : cases) {
