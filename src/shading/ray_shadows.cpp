@@ -214,7 +214,7 @@ RayShadows::~RayShadows() = default;
 bool RayShadows::update(const SceneData&, int) {
   throw InputError("ray shadows need Embree, which this build lacks");
 }
-float RayShadows::visibility(size_t, glm::vec3, glm::vec3) const {
+float RayShadows::visibility(const Light&, glm::vec3, glm::vec3) const {
   return 1.0f;
 }
 float RayShadows::origin_offset() const {
