@@ -20,11 +20,13 @@
 
 #include "io/image_io.h"
 #include "io/polygon_triangulation.h"
+#include "io/text_tokens.h"
 
 namespace facet {
 namespace {
 
 namespace fs = std::filesystem;
+using text::iequals;
 
 bool is_space(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
@@ -61,17 +63,6 @@ std::string wide_encoding_message(const char* what, const char* encoding) {
       "this {} is {} text; facet reads ASCII or UTF-8 (convert it, e.g. with "
       "iconv -f {} -t UTF-8)",
       what, encoding, std::string_view(encoding).substr(0, 6));
-}
-
-bool iequals(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (size_t i = 0; i < a.size(); ++i) {
-    char x = a[i], y = b[i];
-    if (x >= 'A' && x <= 'Z') x = char(x - 'A' + 'a');
-    if (y >= 'A' && y <= 'Z') y = char(y - 'A' + 'a');
-    if (x != y) return false;
-  }
-  return true;
 }
 
 // Splits a buffer into logical lines. LF or CRLF ends a line; a backslash right before the line

@@ -138,17 +138,6 @@ MeshFile parse_binary(std::string_view bytes, const std::string& path, const Lim
   return model;
 }
 
-bool iequals(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (size_t i = 0; i < a.size(); ++i) {
-    char x = a[i], y = b[i];
-    if (x >= 'A' && x <= 'Z') x = char(x - 'A' + 'a');
-    if (y >= 'A' && y <= 'Z') y = char(y - 'A' + 'a');
-    if (x != y) return false;
-  }
-  return true;
-}
-
 // Where the text begins: after a UTF-8 byte order mark and leading whitespace.
 size_t text_start(std::string_view bytes) {
   size_t i = bytes.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;
@@ -158,7 +147,7 @@ size_t text_start(std::string_view bytes) {
 
 bool begins_with_solid(std::string_view bytes) {
   const size_t i = text_start(bytes);
-  return bytes.size() - i >= 5 && iequals(bytes.substr(i, 5), "solid");
+  return bytes.size() - i >= 5 && text::iequals(bytes.substr(i, 5), "solid");
 }
 
 class AsciiParser {
@@ -221,35 +210,35 @@ class AsciiParser {
     if (keyword.empty()) return;
     switch (state_) {
       case State::kBetweenSolids:
-        if (!iequals(keyword, "solid")) unexpected(keyword, "'solid' or the end of the file");
+        if (!text::iequals(keyword, "solid")) unexpected(keyword, "'solid' or the end of the file");
         ++solids_;  // the rest of the line is the solid's name
         state_ = State::kInSolid;
         return;
       case State::kInSolid:
-        if (iequals(keyword, "endsolid")) {
+        if (text::iequals(keyword, "endsolid")) {
           state_ = State::kBetweenSolids;  // a name may follow, and need not match
           return;
         }
-        if (!iequals(keyword, "facet")) unexpected(keyword, "'facet' or 'endsolid'");
-        if (!iequals(text::next_token(rest), "normal"))
+        if (!text::iequals(keyword, "facet")) unexpected(keyword, "'facet' or 'endsolid'");
+        if (!text::iequals(text::next_token(rest), "normal"))
           fail("'facet' must be followed by 'normal'");
         three_numbers(rest, "facet normal", false);
         state_ = State::kFacet;
         return;
       case State::kFacet:
-        if (!iequals(keyword, "outer") || !iequals(text::next_token(rest), "loop"))
+        if (!text::iequals(keyword, "outer") || !text::iequals(text::next_token(rest), "loop"))
           unexpected(keyword, "'outer loop'");
         expect_end(rest, "outer loop");
         state_ = State::kLoop;
         vertices_ = 0;
         return;
       case State::kLoop:
-        if (iequals(keyword, "vertex")) {
+        if (text::iequals(keyword, "vertex")) {
           if (vertices_ == 3) fail("a loop with more than 3 vertices (STL facets are triangles)");
           corner_[vertices_++] = three_numbers(rest, "vertex", true);
           return;
         }
-        if (!iequals(keyword, "endloop")) {
+        if (!text::iequals(keyword, "endloop")) {
           if (vertices_ == 3) unexpected(keyword, "'endloop' after the third vertex");
           unexpected(keyword, "'vertex' or 'endloop'");
         }
@@ -259,7 +248,7 @@ class AsciiParser {
         state_ = State::kLoopDone;
         return;
       case State::kLoopDone:
-        if (!iequals(keyword, "endfacet")) unexpected(keyword, "'endfacet'");
+        if (!text::iequals(keyword, "endfacet")) unexpected(keyword, "'endfacet'");
         expect_end(rest, "endfacet");
         if (model_.corners.size() / 3 >= limits_.max_triangles)
           throw LimitError(

@@ -1,4 +1,5 @@
-// The line and token scanning the PLY and STL text forms share: LF or CRLF lines with their
+// The line and token scanning the PLY and STL text forms share (and the OBJ/MTL parser's
+// case-insensitive keywords): LF or CRLF lines with their
 // numbers, whitespace-separated tokens, and strict locale-independent numbers (from_chars).
 #pragma once
 
@@ -10,6 +11,18 @@
 #include <system_error>
 
 namespace facet::text {
+
+// ASCII case-insensitive equality (keywords: MTL's Kd/kd, STL's SOLID/solid), whatever the locale.
+inline bool iequals(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    char x = a[i], y = b[i];
+    if (x >= 'A' && x <= 'Z') x = char(x - 'A' + 'a');
+    if (y >= 'A' && y <= 'Z') y = char(y - 'A' + 'a');
+    if (x != y) return false;
+  }
+  return true;
+}
 
 inline bool is_blank(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';

@@ -61,6 +61,24 @@ void put_background(const BackgroundPixel& pixel, size_t o, Framebuffer& out) {
   if (!out.linear.empty()) std::memcpy(&out.linear[o * 3], pixel.linear, sizeof pixel.linear);
 }
 
+// Into `out` from a grid of samples `grid_width` pixels wide with `samples` depths each.
+ResolveTarget resolve_target(const glm::vec3* linear, const float* depth, int grid_width,
+                             int samples, const ResolveOptions& look, Framebuffer& out) {
+  ResolveTarget target{linear,
+                       depth,
+                       grid_width,
+                       samples,
+                       look.ssaa,
+                       out.width,
+                       look.exposure,
+                       &srgb_tables(),
+                       out.rgba8.data(),
+                       out.depth.data(),
+                       out.linear.empty() ? nullptr : out.linear.data()};
+  target.transparent = look.transparent;
+  return target;
+}
+
 }  // namespace
 
 ResolveOptions resolve_options(const RenderOptions& options) {
@@ -69,20 +87,9 @@ ResolveOptions resolve_options(const RenderOptions& options) {
 
 void run_resolve_tile(const TileSamples& tile, const glm::vec3* linear, const ResolveOptions& look,
                       const BackgroundPixel& background, const PixelRect& rect, Framebuffer& out) {
-  ResolveTarget target{linear,
-                       tile.depth,
-                       kTileSize,
-                       tile.samples,
-                       look.ssaa,
-                       out.width,
-                       look.exposure,
-                       &srgb_tables(),
-                       out.rgba8.data(),
-                       out.depth.data(),
-                       out.linear.empty() ? nullptr : out.linear.data()};
+  ResolveTarget target = resolve_target(linear, tile.depth, kTileSize, tile.samples, look, out);
   target.grid_x0 = tile.x0;
   target.grid_y0 = tile.y0;
-  target.transparent = look.transparent;
   if (look.ssaa != 1 || tile.samples != 1) return resolve_rect(target, rect);
   // One sample per output pixel: a pixel that sees nothing resolves to the background pixel,
   // which resolve_background computed by resolve_pixel itself.
@@ -99,19 +106,9 @@ void run_resolve_tile(const TileSamples& tile, const glm::vec3* linear, const Re
 
 void run_resolve(const std::vector<glm::vec3>& linear, const VisibilityBuffer& visibility,
                  const ResolveOptions& look, const PixelRect& rect, Framebuffer& out) {
-  ResolveTarget target{linear.data(),
-                       visibility.depth.data(),
-                       visibility.width,
-                       visibility.samples,
-                       look.ssaa,
-                       out.width,
-                       look.exposure,
-                       &srgb_tables(),
-                       out.rgba8.data(),
-                       out.depth.data(),
-                       out.linear.empty() ? nullptr : out.linear.data()};
-  target.transparent = look.transparent;
-  resolve_rect(target, rect);
+  resolve_rect(resolve_target(linear.data(), visibility.depth.data(), visibility.width,
+                              visibility.samples, look, out),
+               rect);
 }
 
 BackgroundPixel resolve_background(glm::vec3 background, int samples, const ResolveOptions& look) {

@@ -51,10 +51,10 @@ void frame_scene(SceneData& scene, const Orbit& orbit) {
   camera.position = to_vec3_array(centre + outward * distance);
   camera.look_at = to_vec3_array(centre);
   camera.up = to_vec3_array(up);
-  // The planes a fitted camera would use now, kept for when only one of them is given later.
-  Camera fitted = camera;
-  fitted.fit_depth_range = true;
-  fitted = frame_camera(scene, fitted);
+  // A fitted camera's planes as they are now, kept for when only one of them is given later;
+  // a scene file's own planes stay (SPEC §3).
+  if (!camera.fit_depth_range) return;
+  const Camera fitted = frame_camera(scene, camera);
   camera.near_plane = fitted.near_plane;
   camera.far_plane = fitted.far_plane;
 }

@@ -11,7 +11,8 @@ namespace facet {
 // Scene::frame: the camera on `orbit` about the centre of the scene's bounding sphere, upright,
 // at orbit.distance or else the nearest distance at which the sphere fits the narrower field of
 // view of scene.options' aspect (perspective); an orthographic camera's height is fitted to the
-// sphere whatever the distance. near_plane and far_plane are set to the fit of frame_camera.
+// sphere whatever the distance. A camera that fits its depth range gets near_plane and
+// far_plane set to frame_camera's fit from there; another keeps its own.
 void frame_scene(SceneData& scene, const Orbit& orbit);
 
 // The camera a frame is drawn with: `camera`, with near and far fitted to the scene's bounds

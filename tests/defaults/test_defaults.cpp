@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -100,6 +101,8 @@ TEST(ConcaveFaces, CoverTheirOwnAreaAt1024) {
     const double pixel = height / 1024;
     const double area = covered_pixels(frame) * pixel * pixel, truth = polygon_area(polygon);
     EXPECT_NEAR(area, truth, 0.01 * truth);
+    std::printf("  %s (%zu corners): %.5f covered, %.5f true (%+.3f%%)\n", name.c_str(),
+                polygon.size(), area, truth, 100 * (area / truth - 1));
   }
 }
 
