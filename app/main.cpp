@@ -284,6 +284,27 @@ uint64_t peak_rss_kb() {
   return kb;
 }
 
+// Refuses an output that is one of the scene's own inputs (the next run would render what this
+// one wrote: a texture, the model) and a file named as two outputs.
+void check_outputs_are_not_inputs(const std::vector<std::string>& outputs,
+                                  const facet::SceneInfo& info) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (size_t i = 0; i < outputs.size(); ++i) {
+    for (size_t j = 0; j < i; ++j)
+      if (fs::absolute(outputs[i], ec).lexically_normal() ==
+              fs::absolute(outputs[j], ec).lexically_normal() ||
+          fs::equivalent(outputs[i], outputs[j], ec))
+        throw facet::InputError(outputs[i], 0, "named as two outputs");
+    if (!fs::exists(outputs[i], ec)) continue;
+    for (const std::string& input : info.files)
+      if (fs::equivalent(outputs[i], input, ec))
+        throw facet::InputError(outputs[i], 0,
+                                "is one of the scene's own inputs (" + input +
+                                    "): the next render would read what this one wrote");
+  }
+}
+
 int run_render(const RenderFlags& f, const std::string& output, const std::string& depth,
                const std::string& linear, bool stats) {
   // Check every output's type before any work, so a bad name writes nothing.
@@ -291,16 +312,22 @@ int run_render(const RenderFlags& f, const std::string& output, const std::strin
   if (!depth.empty()) facet::check_output_path(depth, {".npy", ".pfm"});
   if (!linear.empty()) facet::check_output_path(linear, {".npy", ".pfm"});
   facet::Scene scene = load_scene(f);
+  std::vector<std::string> outputs = {output};
+  for (const std::string& extra : {depth, linear})
+    if (!extra.empty()) outputs.push_back(extra);
+  check_outputs_are_not_inputs(outputs, scene.info());
   scene.options().keep_linear = !linear.empty();
   facet::Renderer renderer;
   facet::Framebuffer frame;
   facet::FrameStats frame_stats = renderer.render(scene, frame);
   report_frame_warnings(frame_stats, f.strict);
-  facet::write_png_rgba(output, frame.width, frame.height, frame.rgba8.data());
-  if (!depth.empty())
-    facet::write_float_file(depth, frame.width, frame.height, 1, frame.depth.data());
+  // All or nothing: every file written beside its target first, then all renamed into place.
+  facet::OutputFiles files;
+  files.add_png_rgba(output, frame.width, frame.height, frame.rgba8.data());
+  if (!depth.empty()) files.add_float_file(depth, frame.width, frame.height, 1, frame.depth.data());
   if (!linear.empty())
-    facet::write_float_file(linear, frame.width, frame.height, 3, frame.linear.data());
+    files.add_float_file(linear, frame.width, frame.height, 3, frame.linear.data());
+  files.commit();
   if (stats) fmt::print("{}\n", stats_json(frame_stats, peak_rss_kb()));
   return 0;
 }

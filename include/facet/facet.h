@@ -216,6 +216,8 @@ struct SceneInfo {
   Vec3 bounds_min{0, 0, 0};
   Vec3 bounds_max{0, 0, 0};
   std::vector<std::string> warnings;  // "FILE[:LINE]: message", in the order raised
+  // Every file the load read (the scene file, models, MTL libraries, images), as it was named.
+  std::vector<std::string> files;
 };
 
 class SceneData;

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <initializer_list>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace facet {
 
@@ -18,5 +20,28 @@ void write_png_rgba(const std::string& path, int width, int height, const uint8_
 // order; `.pfm` stores rows bottom first, as the format defines.
 void write_float_file(const std::string& path, int width, int height, int channels,
                       const float* pixels);
+
+// A command's outputs, all or nothing: each add_* writes its file's complete new content to a
+// temporary beside it; commit() then renames them all into place. Until commit() every target
+// is as it was, and a failure on the way (a folder that does not exist, a full disk) or the
+// destruction of an uncommitted set removes the temporaries. A process killed between two of
+// commit()'s renames can leave some targets new and some old, each one complete.
+class OutputFiles {
+ public:
+  OutputFiles() = default;
+  OutputFiles(const OutputFiles&) = delete;
+  OutputFiles& operator=(const OutputFiles&) = delete;
+  ~OutputFiles();
+
+  void add_png_rgba(const std::string& path, int width, int height, const uint8_t* rgba);
+  void add_float_file(const std::string& path, int width, int height, int channels,
+                      const float* pixels);
+  // Throws std::runtime_error naming the target whose rename failed (those before it are in
+  // place, those after it left as they were).
+  void commit();
+
+ private:
+  std::vector<std::pair<std::string, std::string>> pending_;  // (temporary, target)
+};
 
 }  // namespace facet

@@ -72,6 +72,7 @@ SceneInfo Scene::info() const {
   info.bounds_min = to_vec3_array(lo);
   info.bounds_max = to_vec3_array(hi);
   info.warnings = data_->warnings;
+  info.files = data_->input_files;
   return info;
 }
 

@@ -20,18 +20,50 @@ void check_output_path(const std::string& path, std::initializer_list<const char
   throw InputError(path, 0, "unsupported output type (expected " + list + ")");
 }
 
-void write_png_rgba(const std::string& path, int width, int height, const uint8_t* rgba) {
+namespace {
+
+std::vector<uint8_t> png_rgba(const std::string& path, int width, int height, const uint8_t* rgba) {
   Image8 image;
   image.width = width;
   image.height = height;
   image.channels = 4;
   image.pixels.assign(rgba, rgba + size_t(width) * height * 4);
-  write_png(path, image);
+  return encode_png(path, image);
+}
+
+}  // namespace
+
+void write_png_rgba(const std::string& path, int width, int height, const uint8_t* rgba) {
+  write_file_atomically(path, png_rgba(path, width, height, rgba));
 }
 
 void write_float_file(const std::string& path, int width, int height, int channels,
                       const float* pixels) {
   write_float_image(path, width, height, channels, pixels);
+}
+
+OutputFiles::~OutputFiles() {
+  std::error_code ec;
+  for (const auto& [temporary, target] : pending_) std::filesystem::remove(temporary, ec);
+}
+
+void OutputFiles::add_png_rgba(const std::string& path, int width, int height,
+                               const uint8_t* rgba) {
+  pending_.emplace_back(write_temporary(path, png_rgba(path, width, height, rgba)), path);
+}
+
+void OutputFiles::add_float_file(const std::string& path, int width, int height, int channels,
+                                 const float* pixels) {
+  pending_.emplace_back(
+      write_temporary(path, encode_float_image(path, width, height, channels, pixels)), path);
+}
+
+void OutputFiles::commit() {
+  while (!pending_.empty()) {
+    const auto [temporary, target] = pending_.front();
+    pending_.erase(pending_.begin());
+    commit_temporary(temporary, target);
+  }
 }
 
 }  // namespace facet

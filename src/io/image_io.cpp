@@ -277,7 +277,7 @@ std::string read_text_file(const std::string& path, const Limits& limits) {
   return read_whole_file<std::string>(sandboxed_path(path, limits), path, limits.max_file_bytes);
 }
 
-void write_file_atomically(const std::string& path, const std::vector<uint8_t>& bytes) {
+std::string write_temporary(const std::string& path, const std::vector<uint8_t>& bytes) {
   // pid + counter keeps concurrent writers (other processes, other threads) off each other's
   // temporary; the same folder keeps the rename on one file system, where it is atomic.
   static std::atomic<unsigned> counter{0};
@@ -297,19 +297,25 @@ void write_file_atomically(const std::string& path, const std::vector<uint8_t>& 
     ok = false;
     saved_errno = errno;
   }
+  if (ok) return temp;
   std::error_code ec;
-  if (ok) {
-    std::filesystem::rename(temp, path, ec);
-    if (ec) {
-      const std::string why = ec.message();  // before remove() overwrites ec
-      std::filesystem::remove(temp, ec);
-      throw std::runtime_error(path + ": cannot write (" + why + ")");
-    }
-    sync_parent_folder(path);
-    return;
-  }
   std::filesystem::remove(temp, ec);
   throw std::runtime_error(path + ": cannot write (" + std::strerror(saved_errno) + ")");
+}
+
+void commit_temporary(const std::string& temporary, const std::string& path) {
+  std::error_code ec;
+  std::filesystem::rename(temporary, path, ec);
+  if (ec) {
+    const std::string why = ec.message();  // before remove() overwrites ec
+    std::filesystem::remove(temporary, ec);
+    throw std::runtime_error(path + ": cannot write (" + why + ")");
+  }
+  sync_parent_folder(path);
+}
+
+void write_file_atomically(const std::string& path, const std::vector<uint8_t>& bytes) {
+  commit_temporary(write_temporary(path, bytes), path);
 }
 
 void check_image_size(const std::string& name, uint64_t width, uint64_t height, int channels,
@@ -351,19 +357,24 @@ Image8 load_image(const std::string& path, const Limits& limits, uint64_t max_te
   throw InputError(path, 0, "unrecognised image format (not PNG, JPEG, BMP or .tga)");
 }
 
-void write_float_image(const std::string& path, int width, int height, int channels,
-                       const float* pixels) {
+std::vector<uint8_t> encode_float_image(const std::string& path, int width, int height,
+                                        int channels, const float* pixels) {
   if ((channels != 1 && channels != 3) || width <= 0 || height <= 0 || !pixels) {
-    throw std::invalid_argument("write_float_image: bad image for " + path);
+    throw std::invalid_argument("encode_float_image: bad image for " + path);
   }
   const std::string ext = lower_extension(path);
-  if (ext == ".npy") {
-    write_file_atomically(path, encode_npy(width, height, channels, pixels));
-  } else if (ext == ".pfm") {
-    write_file_atomically(path, encode_pfm(width, height, channels, pixels));
-  } else {
-    throw InputError(path, 0, "unknown float image format \"" + ext + "\" (use .npy or .pfm)");
-  }
+  if (ext == ".npy") return encode_npy(width, height, channels, pixels);
+  if (ext == ".pfm") return encode_pfm(width, height, channels, pixels);
+  throw InputError(path, 0, "unknown float image format \"" + ext + "\" (use .npy or .pfm)");
+}
+
+void write_png(const std::string& path, const Image8& image) {
+  write_file_atomically(path, encode_png(path, image));
+}
+
+void write_float_image(const std::string& path, int width, int height, int channels,
+                       const float* pixels) {
+  write_file_atomically(path, encode_float_image(path, width, height, channels, pixels));
 }
 
 }  // namespace facet

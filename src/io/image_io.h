@@ -43,14 +43,18 @@ Image8 decode_stb(const uint8_t* data, size_t size, const std::string& name, con
 void check_image_size(const std::string& name, uint64_t width, uint64_t height, int channels,
                       const Limits& limits, uint64_t max_texels);
 
-// Writes an 8-bit PNG (1..4 channels) with libspng through a temporary file and rename.
-// Throws std::runtime_error on I/O failure (the temporary is removed).
+// An 8-bit PNG (1..4 channels) encoded in memory (libspng; stb in the Windows build); `path`
+// names it in messages. Throws std::runtime_error when it cannot be encoded.
+std::vector<uint8_t> encode_png(const std::string& path, const Image8& image);
+// encode_png through a temporary file and rename (write_file_atomically).
 void write_png(const std::string& path, const Image8& image);
 
-// Writes a float32 image (rows top first in `pixels`, channels 1 or 3) as .npy (rows top
-// first, shape (H,W) or (H,W,3), little-endian '<f4') or .pfm (rows bottom first, as PFM
-// defines, negative scale = little-endian), chosen by the extension. Throws InputError for
-// another extension, std::runtime_error on I/O failure.
+// A float32 image (rows top first in `pixels`, channels 1 or 3) as .npy (rows top first, shape
+// (H,W) or (H,W,3), little-endian '<f4') or .pfm (rows bottom first, as PFM defines, negative
+// scale = little-endian), chosen by the extension of `path`. Throws InputError for another.
+std::vector<uint8_t> encode_float_image(const std::string& path, int width, int height,
+                                        int channels, const float* pixels);
+// encode_float_image through a temporary file and rename (write_file_atomically).
 void write_float_image(const std::string& path, int width, int height, int channels,
                        const float* pixels);
 
@@ -66,7 +70,14 @@ std::string read_text_file(const std::string& path, const Limits& limits);
 // symlinks and ".." followed as far as the path exists) to the sandbox folder or below it.
 void check_sandbox(const std::string& path, const Limits& limits);
 
-// Writes bytes to `path` via a temporary file in the same folder, fsync and rename.
+// Writes bytes to a new temporary file beside `path` (the same folder, so the rename that
+// commits it is atomic), flushed to disk, and returns its name. Throws std::runtime_error
+// naming `path` (the temporary removed) when it cannot.
+std::string write_temporary(const std::string& path, const std::vector<uint8_t>& bytes);
+// Renames `temporary` onto `path` and flushes the folder; on failure removes the temporary and
+// throws std::runtime_error naming `path`.
+void commit_temporary(const std::string& temporary, const std::string& path);
+// Both: `path` is always either its old self or the complete new file.
 void write_file_atomically(const std::string& path, const std::vector<uint8_t>& bytes);
 
 }  // namespace facet

@@ -39,6 +39,7 @@ struct MeshFile {
   std::vector<MeshCorner> corners;     // 3 per triangle, counter-clockwise = front
   std::vector<int> triangle_material;  // per triangle: index into materials, -1 = default
   std::vector<ObjMaterial> materials;
+  std::vector<std::string> material_libraries;  // OBJ: the MTL files read, in order
   int object_count = 0;  // OBJ `o` statements (at least 1 when there are faces)
   int group_count = 0;   // OBJ `g` statements
 };

@@ -868,6 +868,7 @@ class ObjParser {
   // Each library once, however many mtllib lines name it: its materials are there already.
   void load_material_library(const std::string& mtl_path) {
     if (!loaded_libraries_.insert(mtl_path).second) return;
+    model_.material_libraries.push_back(mtl_path);
     const std::string text = read_text_file(mtl_path, limits_);
     if (const char* encoding = wide_encoding(text)) {
       diagnostics_.warn(mtl_path, 0, wide_encoding_message("MTL", encoding) + "; not read");

@@ -1,6 +1,6 @@
 // PNG in and out through libspng (the only file that includes <spng.h>). Decoding checks every
 // chunk CRC, caps dimensions, chunk memory and decoded size before anything large is allocated;
-// encoding builds the file in memory and hands it to write_file_atomically.
+// encoding builds the file in memory (encode_png), for write_png or a set of outputs to commit.
 #include <spng.h>
 
 #include <cstdlib>
@@ -150,10 +150,10 @@ Image8 decode_png(const uint8_t* data, size_t size, const std::string& name, con
   return image;
 }
 
-void write_png(const std::string& path, const Image8& image) {
+std::vector<uint8_t> encode_png(const std::string& path, const Image8& image) {
   if (image.channels < 1 || image.channels > 4 || image.width <= 0 || image.height <= 0 ||
       image.pixels.size() != size_t(image.width) * image.height * image.channels) {
-    throw std::invalid_argument("write_png: malformed image for " + path);
+    throw std::invalid_argument("encode_png: malformed image for " + path);
   }
   SpngContext ctx(spng_ctx_new(SPNG_CTX_ENCODER));
   if (!ctx) throw std::runtime_error("libspng: cannot create an encoder context");
@@ -182,7 +182,7 @@ void write_png(const std::string& path, const Image8& image) {
   // spng hands over a malloc'ed buffer that the caller frees.
   std::unique_ptr<void, decltype(&std::free)> owned(png, &std::free);
   const auto* bytes = static_cast<const uint8_t*>(png);
-  write_file_atomically(path, std::vector<uint8_t>(bytes, bytes + png_size));
+  return std::vector<uint8_t>(bytes, bytes + png_size);
 }
 
 }  // namespace facet

@@ -3,7 +3,7 @@
 // stb_image's PNG path in stb_image.cpp, under the same limits as JPEG and BMP (dimensions,
 // decoded size, a per-decode allocation budget), but without png.cpp's extra checks: stb does
 // not verify chunk CRCs and accepts a file cut after its image data. Encoding uses
-// stb_image_write into memory, then write_file_atomically.
+// stb_image_write into memory (encode_png).
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -14,7 +14,7 @@
 
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #define STB_IMAGE_WRITE_STATIC  // internal linkage, like stb_image.cpp
-#define STBI_WRITE_NO_STDIO     // the bytes go through write_file_atomically
+#define STBI_WRITE_NO_STDIO     // the bytes go to a temporary file and a rename
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-function"
 #pragma GCC diagnostic ignored "-Wmissing-field-initializers"
@@ -38,17 +38,17 @@ Image8 decode_png(const uint8_t* data, size_t size, const std::string& name, con
   return decode_stb(data, size, name, limits, max_texels);
 }
 
-void write_png(const std::string& path, const Image8& image) {
+std::vector<uint8_t> encode_png(const std::string& path, const Image8& image) {
   if (image.channels < 1 || image.channels > 4 || image.width <= 0 || image.height <= 0 ||
       image.pixels.size() != size_t(image.width) * image.height * image.channels) {
-    throw std::invalid_argument("write_png: malformed image for " + path);
+    throw std::invalid_argument("encode_png: malformed image for " + path);
   }
   std::vector<uint8_t> png;
   if (!stbi_write_png_to_func(&append_bytes, &png, image.width, image.height, image.channels,
                               image.pixels.data(), image.width * image.channels)) {
     throw std::runtime_error(path + ": cannot encode PNG");
   }
-  write_file_atomically(path, png);
+  return png;
 }
 
 }  // namespace facet

@@ -99,10 +99,11 @@ class SceneData {
   std::vector<Object> objects;
   std::vector<Material> materials;
   std::vector<Texture> textures;
-  Limits limits;                      // the limits it was loaded under; frames obey them too
-  std::vector<std::string> warnings;  // everything the loaders warned about
-  std::string source;                 // the scene file or model it came from, for messages
-  int mesh_files = 0;                 // distinct model files loaded
+  Limits limits;                         // the limits it was loaded under; frames obey them too
+  std::vector<std::string> warnings;     // everything the loaders warned about
+  std::string source;                    // the scene file or model it came from, for messages
+  std::vector<std::string> input_files;  // every file the load read: scene, models, MTL, images
+  int mesh_files = 0;                    // distinct model files loaded
 
   uint64_t triangle_count() const;
   bool has_vertex_colors() const;  // some object's mesh has them

@@ -58,6 +58,7 @@ int SceneBuilder::texture(const std::string& path, bool srgb) {
     scene_.textures.push_back(make_checker_texture());
     index = int(scene_.textures.size()) - 1;
   } else {
+    scene_.input_files.push_back(path);
     try {
       // Textures are kept as float RGBA, and the mip chain adds a third to the base level: the
       // decoder refuses, from the header, an image that would not fit what is left.
@@ -110,6 +111,9 @@ const SceneBuilder::LoadedModel& SceneBuilder::model(const std::string& path, No
     throw InputError(path, 0,
                      "unknown model type \"" + extension + "\" (expected .obj, .ply or .stl)");
   }
+  scene_.input_files.push_back(path);
+  scene_.input_files.insert(scene_.input_files.end(), file.material_libraries.begin(),
+                            file.material_libraries.end());
   LoadedModel loaded;
   loaded.geometry = std::make_shared<MeshGeometry>(build_mesh(file, mode));
   loaded.materials = std::move(file.materials);

@@ -383,6 +383,7 @@ std::unique_ptr<SceneData> load_scene_text(const std::string& text, const std::s
   auto scene = std::make_unique<SceneData>();
   scene->limits = options.limits;
   scene->source = path;
+  scene->input_files.push_back(path);
   Diagnostics diagnostics(options.strict);
   SceneBuilder builder(*scene, options, diagnostics);
   std::string folder = std::filesystem::path(path).parent_path().string();

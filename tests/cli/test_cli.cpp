@@ -805,3 +805,21 @@ TEST_F(CliTest, EmptyResultsAreWarnedAndStrictRefusesThem) {
                              "--strict", "--size", "16x16"});
   EXPECT_EQ(lit.exit_code, 0) << lit.err;
 }
+
+// Issue 21: an output that is one of the scene's own inputs is refused (the next run would
+// render with what this one wrote), and so is one file named as two outputs.
+TEST_F(CliTest, OutputsThatAreInputsAreRefused) {
+  ASSERT_EQ(run({"render", "demo", "-o", "tex.png", "--size", "8x8"}).exit_code, 0);
+  write("scene.json", textured_scene("tex.png"));
+  const std::string texture = read_bytes(path("tex.png"));
+  expect_input_error({"render", "scene.json", "-o", "tex.png"},
+                     "error: tex.png: is one of the scene's own inputs (tex.png)");
+  EXPECT_EQ(read_bytes(path("tex.png")), texture);
+  expect_input_error({"render", "scene.json", "-o", "out.png", "--linear", "scene.json.npy",
+                      "--depth", "./scene.json.npy"},
+                     "error: scene.json.npy: named as two outputs");
+  // The check compares files, not names: a hard link to the texture is caught too.
+  std::filesystem::create_hard_link(path("tex.png"), path("alias.png"));
+  expect_input_error({"render", "scene.json", "-o", "alias.png"},
+                     "error: alias.png: is one of the scene's own inputs (tex.png)");
+}

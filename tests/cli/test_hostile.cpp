@@ -580,11 +580,10 @@ TEST(Hostile, SandboxLetsEverythingInsideThrough) {
              "f 1/1 2/2 3/3\n");
   write_file(dir / "textures/t.png", small_png());
   fs::create_directory_symlink("models", dir / "alias");
-  write_file(
-      dir / "scenes/scene.json",
-      "{\"image\": {\"width\": 16, \"height\": 16}, \"ambient\": [1, 1, 1],"
-      " \"objects\": [{\"mesh\": \"../alias/m.obj\"},"
-      " {\"primitive\": \"cube\", \"material\": {\"map_kd\": \"../textures/t.png\"}}]}");
+  write_file(dir / "scenes/scene.json",
+             "{\"image\": {\"width\": 16, \"height\": 16}, \"ambient\": [1, 1, 1],"
+             " \"objects\": [{\"mesh\": \"../alias/m.obj\"},"
+             " {\"primitive\": \"cube\", \"material\": {\"map_kd\": \"../textures/t.png\"}}]}");
   const facet::test::RunResult r = facet::test::run_facet(
       {"render", "scenes/scene.json", "-o", "out.png", "--sandbox", ".", "--strict"}, dir.string(),
       io.string());

@@ -71,7 +71,9 @@ class SafeOutput : public ::testing::Test {
     EXPECT_EQ(r.exit_code, 1) << r.err;
     EXPECT_EQ(r.err.rfind("error: " + output + ": cannot write (", 0), 0u) << r.err;
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
-    EXPECT_EQ(read_bytes(dir / fs::path(output).filename()), old);
+    if (fs::exists(dir / fs::path(output).filename()) || !old.empty()) {
+      EXPECT_EQ(read_bytes(dir / fs::path(output).filename()), old);
+    }
     EXPECT_TRUE(temporaries(dir).empty());
   }
   fs::path dir_, io_;
@@ -108,39 +110,66 @@ TEST_F(SafeOutput, FullDiskKeepsTheOldFile) {
   const facet::test::RunResult r =
       run({"render", "demo", "-o", "tiny/out.png", "--size", "400x300"});
   expect_failed_write(mount_point, "tiny/out.png", r, "old");
+  // The PNG of 96×64 fits, its linear colour (73 KiB) does not: neither is committed.
+  const facet::test::RunResult linear =
+      run({"render", "demo", "-o", "tiny/out.png", "--size", "96x64", "--linear", "tiny/l.npy"});
+  expect_failed_write(mount_point, "tiny/l.npy", linear, "");
+  EXPECT_EQ(read_bytes(mount_point / "out.png"), "old");
 }
 
+// Issue 21: a command's outputs are all written or none is. A depth file into a folder that does
+// not exist fails before the PNG is renamed into place.
+TEST_F(SafeOutput, OutputsAreCommittedTogether) {
+  std::ofstream(dir_ / "good.png") << "old";
+  const facet::test::RunResult r =
+      run({"render", "demo", "-o", "good.png", "--size", "32x24", "--depth", "nope/d.npy"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(r.err.rfind("error: nope/d.npy: cannot write (No such file or directory)", 0), 0u)
+      << r.err;
+  EXPECT_EQ(read_bytes(dir_ / "good.png"), "old");
+  EXPECT_TRUE(temporaries(dir_).empty());
+  EXPECT_FALSE(fs::exists(dir_ / "nope"));
+}
+
+// Three outputs (PNG, depth, linear colour) killed at any moment: each target is absent (if it
+// was), its old self or its complete new self, never a part; all three are renamed only once all
+// three are written, so a kill between two renames is the one way to see old and new together.
 TEST_F(SafeOutput, SigkillNeverLeavesAPartialTarget) {
-  const std::vector<std::string> render = {"render", "demo", "-o", "out.png", "--size", "96x64"};
-  // The complete new file, and an old one that differs from it.
+  const std::vector<std::string> targets = {"out.png", "d.npy", "l.npy"};
+  const std::vector<std::string> render = {"render", "demo",    "-o",    "out.png",  "--size",
+                                           "96x64",  "--depth", "d.npy", "--linear", "l.npy"};
+  // The complete new files, and old ones that differ from them.
   ASSERT_EQ(run(render).exit_code, 0);
-  const std::string fresh = read_bytes(dir_ / "out.png");
+  std::vector<std::string> fresh, old;
+  for (const std::string& t : targets) fresh.push_back(read_bytes(dir_ / t));
   std::vector<std::string> old_args = render;
-  old_args.insert(old_args.end(), {"--exposure", "0.25"});
+  old_args.insert(old_args.end(), {"--exposure", "0.25", "--camera-pos", "0,2.5,7"});
   ASSERT_EQ(run(old_args).exit_code, 0);
-  const std::string old = read_bytes(dir_ / "out.png");
-  ASSERT_NE(old, fresh);
-  ASSERT_TRUE(is_complete_png(fresh, 96, 64));
+  for (const std::string& t : targets) old.push_back(read_bytes(dir_ / t));
+  for (size_t k = 0; k < targets.size(); ++k) ASSERT_NE(old[k], fresh[k]) << targets[k];
+  ASSERT_TRUE(is_complete_png(fresh[0], 96, 64));
 
   // Kill moments from the measured length of a run, not from a guess at the machine's speed:
   // the longest of five runs started as the killed ones are (a sanitizer build or a loaded
   // machine lengthens them all alike), then delays stratified over [0, 1.5 x that], a stratum per
-  // pair of iterations (one with no target, one with the old file) with a random point in it.
-  // So the kills sweep the whole run, scene building, the encode, the write and the rename, and
-  // the upper third of the strata lands after a run of the longest measured length has ended:
-  // both outcomes are hit on any machine, with no timing assumption.
+  // pair of iterations (one with no targets, one with the old files) with a random point in it.
+  // So the kills sweep the whole run, scene building, the encodes, the writes and the renames,
+  // and the upper third of the strata lands after a run of the longest measured length has
+  // ended: both outcomes are hit on any machine, with no timing assumption.
   double longest_s = 0;
   for (int i = 0; i < 5; ++i) longest_s = std::max(longest_s, run(render).wall_s);
   const int iterations = facet::test::kSanitizerBuild ? 20 : 200;
   const int strata = iterations / 2;
   std::mt19937 random(12345);
   std::uniform_real_distribution<double> within_stratum(0.0, 1.0);
-  int absent = 0, kept_old = 0, complete_new = 0, finished = 0, temporaries_left = 0;
+  int absent = 0, kept_old = 0, complete_new = 0, mixed = 0, finished = 0, temporaries_left = 0;
   for (int i = 0; i < iterations; ++i) {
     SCOPED_TRACE("iteration " + std::to_string(i));
-    // Even iterations start with no target, odd ones with the old file.
-    fs::remove(dir_ / "out.png");
-    if (i % 2) std::ofstream(dir_ / "out.png", std::ios::binary) << old;
+    // Even iterations start with no targets, odd ones with the old files.
+    for (size_t k = 0; k < targets.size(); ++k) {
+      fs::remove(dir_ / targets[k]);
+      if (i % 2) std::ofstream(dir_ / targets[k], std::ios::binary) << old[k];
+    }
     const int pid = facet::test::start_facet(render, dir_.string(), io_.string());
     const double stratum = (i / 2 + within_stratum(random)) / strata;
     std::this_thread::sleep_for(std::chrono::duration<double>(stratum * 1.5 * longest_s));
@@ -149,19 +178,26 @@ TEST_F(SafeOutput, SigkillNeverLeavesAPartialTarget) {
     finished += r.exit_code == 0;
     ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 128 + SIGKILL) << r.exit_code << " " << r.err;
 
-    if (!fs::exists(dir_ / "out.png")) {
-      EXPECT_EQ(i % 2, 0) << "the old file disappeared";
-      ++absent;
-    } else {
-      const std::string now = read_bytes(dir_ / "out.png");
-      if (now == fresh) {
-        ++complete_new;
-      } else {
-        EXPECT_EQ(now, old) << "the target is neither the old file nor the complete new one";
-        EXPECT_EQ(i % 2, 1);
-        ++kept_old;
+    int is_new = 0;  // targets now new; the others must be as they were before the run
+    for (size_t k = 0; k < targets.size(); ++k) {
+      if (!fs::exists(dir_ / targets[k])) {
+        EXPECT_EQ(i % 2, 0) << "the old " << targets[k] << " disappeared";
+        continue;
       }
-      EXPECT_TRUE(is_complete_png(now, 96, 64));
+      const std::string now = read_bytes(dir_ / targets[k]);
+      if (now == fresh[k]) {
+        ++is_new;
+      } else {
+        EXPECT_EQ(now, old[k]) << targets[k] << " is neither the old file nor the complete new one";
+        EXPECT_EQ(i % 2, 1);
+      }
+    }
+    if (is_new == 3) {
+      ++complete_new;
+    } else if (is_new == 0) {
+      ++(i % 2 ? kept_old : absent);
+    } else {
+      ++mixed;  // killed between two renames
     }
     for (const std::string& name : temporaries(dir_)) {
       ++temporaries_left;
@@ -172,9 +208,10 @@ TEST_F(SafeOutput, SigkillNeverLeavesAPartialTarget) {
   RecordProperty("old", kept_old);
   RecordProperty("new", complete_new);
   std::printf(
-      "%d kills over 0-%.3f s: target absent %d, old %d, complete new %d (%d runs finished "
-      "first); %d temporaries left behind by a kill\n",
-      iterations, 1.5 * longest_s, absent, kept_old, complete_new, finished, temporaries_left);
+      "%d kills over 0-%.3f s: targets absent %d, old %d, all complete new %d, new and old side "
+      "by side %d (%d runs finished first); %d temporaries left behind by a kill\n",
+      iterations, 1.5 * longest_s, absent, kept_old, complete_new, mixed, finished,
+      temporaries_left);
   // The delays must have hit the run itself, not only before or after it.
   EXPECT_GT(absent + kept_old, iterations / 10);
   EXPECT_GT(complete_new, 0);
