@@ -23,7 +23,11 @@
 #else
 #include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/syscall.h>
 #include <unistd.h>
+#if __has_include(<linux/openat2.h>)
+#include <linux/openat2.h>
+#endif
 #endif
 
 namespace facet {
@@ -123,12 +127,62 @@ std::vector<uint8_t> encode_pfm(int width, int height, int channels, const float
   return out;
 }
 
+// What to open for a path: the path itself, or under a sandbox its canonical form, split into
+// the sandbox folder and the rest (no "..", no symbolic link: sandboxed_path resolved them).
+struct OpenTarget {
+  std::string path;
+  std::string root, relative;  // root empty: no sandbox
+};
+
+#ifndef _WIN32
+// Opens `relative` beneath the folder `root` without following any symbolic link on the way, so
+// that what is opened is the file sandboxed_path checked, even if a folder on the path is
+// swapped for a link meanwhile (the swap makes the open fail: ELOOP or EXDEV). openat2 with
+// RESOLVE_BENEATH | RESOLVE_NO_SYMLINKS where the kernel has it (Linux 5.6), else a walk of
+// openat(O_NOFOLLOW) a component at a time. Returns the descriptor, or -1 with errno.
+int open_beneath(const std::string& root, const std::string& relative, int flags) {
+  const int root_fd = open(root.c_str(), O_PATH | O_DIRECTORY | O_CLOEXEC);
+  if (root_fd < 0) return -1;
+  struct Closer {
+    int fd;
+    ~Closer() {
+      if (fd >= 0) close(fd);
+    }
+  } root_closer{root_fd};
+#if defined(SYS_openat2) && defined(RESOLVE_BENEATH)
+  open_how how{};
+  how.flags = uint64_t(flags);
+  how.resolve = RESOLVE_BENEATH | RESOLVE_NO_SYMLINKS | RESOLVE_NO_MAGICLINKS;
+  const long fd = syscall(SYS_openat2, root_fd, relative.c_str(), &how, sizeof how);
+  if (fd >= 0 || errno != ENOSYS) return int(fd);
+#endif
+  int dir = dup(root_fd);
+  if (dir < 0) return -1;
+  size_t begin = 0;
+  for (;;) {
+    const size_t slash = relative.find('/', begin);
+    const std::string part = relative.substr(begin, slash - begin);
+    const bool last = slash == std::string::npos;
+    const int next =
+        openat(dir, part.c_str(),
+               last ? flags | O_NOFOLLOW : O_PATH | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    const int saved = errno;
+    close(dir);
+    errno = saved;
+    if (next < 0 || last) return next;
+    dir = next;
+    begin = slash + 1;
+  }
+}
+#endif
+
 // A file opened for reading, known to be a regular file. POSIX opens it without blocking (a FIFO
 // would otherwise wait for a writer) and asks the open descriptor what it is, so nothing can
 // swap a device in between the check and the read.
 class RegularFile {
  public:
-  RegularFile(const std::string& open_path, const std::string& name) : name_(name) {
+  RegularFile(const OpenTarget& target, const std::string& name) : name_(name) {
+    const std::string& open_path = target.path;
 #ifdef _WIN32
     std::error_code ec;
     const auto status = std::filesystem::status(open_path, ec);
@@ -138,7 +192,13 @@ class RegularFile {
     if (!file_) fail(std::string("cannot open (") + std::strerror(errno) + ")");
     size_ = ec ? 0 : std::filesystem::file_size(open_path, ec);
 #else
-    fd_ = open(open_path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    const int flags = O_RDONLY | O_NONBLOCK | O_CLOEXEC;
+    fd_ = target.root.empty() ? open(open_path.c_str(), flags)
+                              : open_beneath(target.root, target.relative, flags);
+    if (fd_ < 0 && !target.root.empty() && (errno == ELOOP || errno == EXDEV))
+      throw LimitError(name, 0,
+                       "a folder on the way was replaced by a symbolic link while it was opened "
+                       "(the sandbox opens only what it checked)");
     if (fd_ < 0) fail(std::string("cannot open (") + std::strerror(errno) + ")");
     struct stat st {};
     if (fstat(fd_, &st) != 0) fail_errno("cannot open");
@@ -202,8 +262,8 @@ class RegularFile {
 // Reads in blocks rather than trusting the size taken at open: the file may change under us;
 // the limit is checked as bytes arrive.
 template <typename Buffer>
-Buffer read_whole_file(const std::string& open_path, const std::string& name, uint64_t max_bytes) {
-  RegularFile file(open_path, name);
+Buffer read_whole_file(const OpenTarget& target, const std::string& name, uint64_t max_bytes) {
+  RegularFile file(target, name);
   if (file.size() > max_bytes) {
     throw LimitError(name, 0,
                      "file too large (" + std::to_string(file.size()) +
@@ -232,11 +292,11 @@ Buffer read_whole_file(const std::string& open_path, const std::string& name, ui
   return bytes;
 }
 
-// The path to open for `path` under the sandbox: resolved once here, so that what is opened is
-// what was checked.
-std::string sandboxed_path(const std::string& path, const Limits& limits) {
+// What to open for `path` under the sandbox: resolved once here, so that what is opened is what
+// was checked (RegularFile opens it beneath the folder, following no link).
+OpenTarget sandboxed_path(const std::string& path, const Limits& limits) {
   namespace fs = std::filesystem;
-  if (limits.sandbox.empty()) return path;
+  if (limits.sandbox.empty()) return {path, "", ""};
   auto resolve = [](const std::string& p, std::error_code& ec) {
     fs::path resolved = fs::weakly_canonical(fs::absolute(p, ec), ec).lexically_normal();
     if (!resolved.has_filename() && resolved.has_relative_path()) resolved = resolved.parent_path();
@@ -255,7 +315,8 @@ std::string sandboxed_path(const std::string& path, const Limits& limits) {
         path, 0,
         "outside the sandbox folder " + root.string() + " (resolves to " + target.string() + ")");
   }
-  return target.string();
+  const fs::path relative = target.lexically_relative(root);
+  return {target.string(), root.string(), relative.empty() ? "." : relative.generic_string()};
 }
 
 }  // namespace
@@ -265,7 +326,7 @@ void check_sandbox(const std::string& path, const Limits& limits) {
 }
 
 std::vector<uint8_t> read_file(const std::string& path, uint64_t max_bytes) {
-  return read_whole_file<std::vector<uint8_t>>(path, path, max_bytes);
+  return read_whole_file<std::vector<uint8_t>>({path, "", ""}, path, max_bytes);
 }
 
 std::vector<uint8_t> read_file(const std::string& path, const Limits& limits) {

@@ -4,11 +4,13 @@
 // at most 12 times the processor time of a trivial run of the same binary and, under a 1 GiB
 // address-space limit, no more memory than that.
 // Also: --sandbox lets everything inside its folder through.
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <zlib.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -16,6 +18,7 @@
 #include <functional>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cli/cli_process.h"
@@ -595,6 +598,59 @@ TEST(Hostile, SandboxLetsEverythingInsideThrough) {
       {"render", "scenes/scene.json", "-o", "out2.png", "--sandbox", dir.string() + "/"},
       dir.string(), io.string());
   EXPECT_EQ(a.exit_code, 0) << a.err;
+}
+
+}  // namespace
+
+namespace {
+
+// Issue 21, item 3: a second thread swaps the folder box/sub (holding t.png, 4×4) with a
+// symbolic link to ../outside (holding t.png, 6×6) over and over with renameat2(RENAME_EXCHANGE)
+// while `facet info scene.json --sandbox .` runs in box. Every run must see the inside file or
+// refuse (the swap caught: a folder became a link); none may read the outside one. The path is
+// checked once and then opened beneath the sandbox without following links (openat2
+// RESOLVE_BENEATH | RESOLVE_NO_SYMLINKS), so a swap between the two cannot redirect it.
+TEST(Hostile, SandboxSwapRaceNeverEscapes) {
+  const fs::path root = facet::test::scratch_dir("sandbox_race");
+  const fs::path io = facet::test::scratch_dir("sandbox_race.io");
+  write_file(root / "box/sub/t.png", small_png());
+  write_file(root / "outside/t.png", zero_png(6, 6, 8, 2, 18));
+  fs::create_directory_symlink("../outside", root / "box/link");
+  write_file(root / "box/scene.json",
+             R"({"objects": [{"primitive": "cube", "material": {"map_kd": "sub/t.png"}}]})");
+  std::atomic<bool> stop{false};
+  std::atomic<long> swaps{0};
+  std::thread swapper([&] {
+    const std::string sub = (root / "box/sub").string(), link = (root / "box/link").string();
+    while (!stop.load()) {
+      if (renameat2(AT_FDCWD, sub.c_str(), AT_FDCWD, link.c_str(), RENAME_EXCHANGE) == 0) ++swaps;
+    }
+  });
+  const int runs = facet::test::kSanitizerBuild ? 200 : 2000;
+  int inside = 0, refused = 0, escaped = 0, other = 0;
+  for (int i = 0; i < runs; ++i) {
+    const facet::test::RunResult r = facet::test::run_facet(
+        {"info", "scene.json", "--sandbox", "."}, (root / "box").string(), io.string());
+    if (r.exit_code == 0 && r.out.find("(4x4)") != std::string::npos) {
+      ++inside;
+    } else if (r.out.find("(6x6)") != std::string::npos) {
+      ++escaped;
+    } else if (r.exit_code == 2 && r.err.rfind("error: ", 0) == 0 &&
+               r.err.find('\n') == r.err.size() - 1) {
+      ++refused;  // the link seen at the check ("outside the sandbox") or at the open
+    } else {
+      ++other;
+      ADD_FAILURE() << "exit " << r.exit_code << "\nstdout: " << r.out << "\nstderr: " << r.err;
+    }
+  }
+  stop = true;
+  swapper.join();
+  std::printf("  %d runs during %ld swaps: inside file %d, refused %d, escaped %d\n", runs,
+              swaps.load(), inside, refused, escaped);
+  EXPECT_EQ(escaped, 0);
+  EXPECT_EQ(other, 0);
+  EXPECT_GT(inside, 0);
+  EXPECT_GT(refused, 0);
 }
 
 }  // namespace
