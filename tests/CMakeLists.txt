@@ -16,7 +16,9 @@ function(facet_tests name dir)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-facet_tests(test_io io facet_io)
+# test_io builds PNGs and test_hostile deflates its decompression bombs.
+find_package(ZLIB REQUIRED)
+facet_tests(test_io io facet_io ZLIB::ZLIB)
 facet_tests(test_scene scene facet_scene)
 facet_tests(test_shading shading facet_shading hwy::hwy)
 facet_tests(test_pipeline pipeline facet_pipeline facet)
@@ -26,7 +28,6 @@ facet_tests(test_defaults defaults facet)
 foreach(counted test_io test_pipeline)
   target_sources(${counted} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support/allocation_counter.cpp)
 endforeach()
-find_package(ZLIB REQUIRED)  # test_hostile deflates its decompression bombs
 facet_tests(test_cli cli facet facet_io nlohmann_json::nlohmann_json ZLIB::ZLIB)
 add_dependencies(test_cli facet_cli)
 # The fuzz targets' kept inputs (fuzz/corpus, fuzz/regressions) through their entry points.

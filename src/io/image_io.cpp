@@ -321,6 +321,10 @@ OpenTarget sandboxed_path(const std::string& path, const Limits& limits) {
 
 }  // namespace
 
+std::string path_beside(const std::string& folder, const std::string& name) {
+  return (std::filesystem::path(folder) / name).generic_string();
+}
+
 void check_sandbox(const std::string& path, const Limits& limits) {
   sandboxed_path(path, limits);
 }
@@ -341,9 +345,14 @@ std::string read_text_file(const std::string& path, const Limits& limits) {
 std::string write_temporary(const std::string& path, const std::vector<uint8_t>& bytes) {
   // pid + counter keeps concurrent writers (other processes, other threads) off each other's
   // temporary; the same folder keeps the rename on one file system, where it is atomic.
+  // The name is cut to 200 bytes before the suffix, so that a target name of up to 255 (the
+  // longest a file system takes) still has a temporary beside it.
   static std::atomic<unsigned> counter{0};
-  const std::string temp =
-      path + ".tmp." + std::to_string(current_pid()) + "." + std::to_string(counter++);
+  const std::filesystem::path target(path);
+  const std::string name = target.filename().string().substr(0, 200);
+  const std::string temp = (target.parent_path() / (name + ".tmp." + std::to_string(current_pid()) +
+                                                    "." + std::to_string(counter++)))
+                               .string();
   std::FILE* file = std::fopen(temp.c_str(), "wb");
   if (!file) {
     throw std::runtime_error(path + ": cannot write (" + std::strerror(errno) + ")");

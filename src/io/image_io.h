@@ -66,6 +66,10 @@ std::vector<uint8_t> read_file(const std::string& path, uint64_t max_bytes);
 std::vector<uint8_t> read_file(const std::string& path, const Limits& limits);
 std::string read_text_file(const std::string& path, const Limits& limits);
 
+// A path that a file (a scene, an OBJ, an MTL) names relative to its own folder, as the file
+// wrote it: "a/../b" is not folded to "b", which through a link to a folder "a" is elsewhere.
+std::string path_beside(const std::string& folder, const std::string& name);
+
 // Throws LimitError naming `path` unless limits.sandbox is empty or `path` resolves (absolute,
 // symlinks and ".." followed as far as the path exists) to the sandbox folder or below it.
 void check_sandbox(const std::string& path, const Limits& limits);

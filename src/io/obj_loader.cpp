@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -101,9 +102,18 @@ class LineReader {
   const char* position() const { return p_; }
 
  private:
+  // A line ends at LF, CR LF, or a CR alone (classic Mac OS files, which would otherwise be
+  // one line of "v 0 0 0\rv 1 0 0\r…").
   std::string_view physical_line() {
     const char* nl = static_cast<const char*>(std::memchr(p_, '\n', size_t(end_ - p_)));
     const char* stop = nl ? nl : end_;
+    const char* cr = static_cast<const char*>(std::memchr(p_, '\r', size_t(stop - p_)));
+    if (cr && cr + 1 != stop) {
+      std::string_view piece(p_, size_t(cr - p_));
+      p_ = cr + 1;
+      ++next_line_number_;
+      return piece;
+    }
     std::string_view piece(p_, size_t(stop - p_));
     p_ = nl ? nl + 1 : end_;
     ++next_line_number_;
@@ -166,10 +176,6 @@ std::string unescape_file_name(std::string_view name) {
     }
   }
   return out;
-}
-
-std::string resolve_path(const fs::path& folder, const std::string& name) {
-  return (folder / fs::path(name)).lexically_normal().generic_string();
 }
 
 // Strict: the whole token must be a finite number. from_chars is locale-independent and exact;
@@ -471,7 +477,7 @@ class MtlParser {
       diagnostics_.warn(path_, line_, "texture statement without a file name ignored");
       return;
     }
-    out = resolve_path(folder_, unescape_file_name(name));
+    out = path_beside(folder_.string(), unescape_file_name(name));
   }
 
   const std::string& path_;
@@ -540,7 +546,10 @@ Counts prescan(std::string_view text, const std::string& path, const Limits& lim
     while (continued && p < end) {
       const char* newline = static_cast<const char*>(std::memchr(p, '\n', size_t(end - p)));
       const char* stop = newline ? newline : end;
-      const char* const next = newline ? newline + 1 : end;
+      const char* next = newline ? newline + 1 : end;
+      // A CR alone ends a line too (LineReader::physical_line).
+      const char* cr = static_cast<const char*>(std::memchr(p, '\r', size_t(stop - p)));
+      if (cr && cr + 1 != stop) stop = cr, next = cr + 1;
       ++line_number;
       if (stop > p && stop[-1] == '\r') --stop;
       continued = stop > p && stop[-1] == '\\';
@@ -824,7 +833,7 @@ class ObjParser {
       diagnostics_.warn(path_, line_, "mtllib without a file name ignored");
       return;
     }
-    const std::string whole = resolve_path(folder_, unescape_file_name(rest));
+    const std::string whole = path_beside(folder_.string(), unescape_file_name(rest));
     // Outside the sandbox is an error before anything is asked of the file system, so that
     // the answer never tells whether a file out there exists.
     check_sandbox(whole, limits_);
@@ -836,7 +845,8 @@ class ObjParser {
     std::vector<std::string> paths;
     std::string current;
     auto end_name = [&] {
-      if (!current.empty()) paths.push_back(resolve_path(folder_, unescape_file_name(current)));
+      if (!current.empty())
+        paths.push_back(path_beside(folder_.string(), unescape_file_name(current)));
       current.clear();
     };
     for (size_t i = 0; i < rest.size(); ++i) {
@@ -857,7 +867,8 @@ class ObjParser {
     for (const std::string& path : paths) {
       if (!fs::is_regular_file(path, ec)) {
         repeated_.add("no library " + path, line_, [&] {
-          return fmt::format("material library '{}' not found; default material used", path);
+          return fmt::format("material library '{}' {}; default material used", path,
+                             why_not_a_library(path));
         });
       } else {
         load_material_library(path);
@@ -865,11 +876,31 @@ class ObjParser {
     }
   }
 
-  // Each library once, however many mtllib lines name it: its materials are there already.
+  // Why `path` cannot be read as an MTL: what the file system says it is.
+  static std::string why_not_a_library(const std::string& path) {
+    std::error_code ec;
+    const fs::file_status status = fs::status(path, ec);
+    if (ec.value() == ELOOP) return "is a loop of symbolic links";
+    if (ec || !fs::exists(status)) return "not found";
+    if (fs::is_directory(status)) return "is a folder";
+    return "is not a regular file (a device, FIFO or socket)";
+  }
+
+  // Each library once, however many mtllib lines name it: its materials are there already. One
+  // that cannot be read (an I/O error: /proc/self/mem) is a warning, like a missing one (SPEC
+  // §2); one over a limit is an error, like every limit.
   void load_material_library(const std::string& mtl_path) {
     if (!loaded_libraries_.insert(mtl_path).second) return;
     model_.material_libraries.push_back(mtl_path);
-    const std::string text = read_text_file(mtl_path, limits_);
+    std::string text;
+    try {
+      text = read_text_file(mtl_path, limits_);
+    } catch (const LimitError&) {
+      throw;
+    } catch (const InputError& error) {
+      diagnostics_.warn("", 0, std::string(error.what()) + "; default material used");
+      return;
+    }
     if (const char* encoding = wide_encoding(text)) {
       diagnostics_.warn(mtl_path, 0, wide_encoding_message("MTL", encoding) + "; not read");
       return;

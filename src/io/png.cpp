@@ -8,6 +8,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "core/diagnostics.h"
 #include "io/image_io.h"
@@ -58,6 +59,37 @@ bool has_complete_iend(const uint8_t* data, size_t size) {
     pos += 12 + length;
   }
   return false;
+}
+
+// A palette PNG whose pixels name entries its PLTE does not have: spng fills them in silently
+// (with black), so a broken file would pass for a good one. The indices are decoded once more,
+// as they are stored (SPNG_FMT_PNG: packed at the file's bit depth), and each checked. Only
+// where the palette is shorter than the bit depth can address.
+void check_palette_indices(const uint8_t* data, size_t size, const std::string& name,
+                           const spng_ihdr& ihdr, uint32_t entries) {
+  if (entries >= (1u << ihdr.bit_depth)) return;
+  SpngContext ctx(spng_ctx_new(0));
+  if (!ctx) throw std::runtime_error("libspng: cannot create a decoder context");
+  size_t raw_len = 0;
+  int err = spng_set_png_buffer(ctx.get(), data, size);
+  if (!err) err = spng_decoded_image_size(ctx.get(), SPNG_FMT_PNG, &raw_len);
+  std::vector<uint8_t> raw(raw_len);
+  if (!err) err = spng_decode_image(ctx.get(), raw.data(), raw_len, SPNG_FMT_PNG, 0);
+  if (err) throw InputError(name, 0, std::string("bad PNG: ") + spng_strerror(err));
+  const size_t row_bytes = (size_t(ihdr.width) * ihdr.bit_depth + 7) / 8;
+  const int depth = ihdr.bit_depth, mask = (1 << depth) - 1;
+  for (uint32_t y = 0; y < ihdr.height; ++y) {
+    const uint8_t* row = raw.data() + size_t(y) * row_bytes;
+    for (uint32_t x = 0; x < ihdr.width; ++x) {
+      const size_t bit = size_t(x) * depth;
+      const uint32_t index = (row[bit / 8] >> (8 - depth - int(bit % 8))) & mask;
+      if (index >= entries)
+        throw InputError(name, 0,
+                         "bad PNG: pixel (" + std::to_string(x) + ", " + std::to_string(y) +
+                             ") is palette entry " + std::to_string(index) + ", but its PLTE has " +
+                             std::to_string(entries));
+    }
+  }
 }
 
 }  // namespace
@@ -140,6 +172,12 @@ Image8 decode_png(const uint8_t* data, size_t size, const std::string& name, con
   image.pixels.resize(out_len);
   err = spng_decode_image(ctx.get(), image.pixels.data(), out_len, fmt, flags);
   if (err) fail("cannot decode the image", err);
+  if (ihdr.color_type == SPNG_COLOR_TYPE_INDEXED) {
+    spng_plte plte{};
+    err = spng_get_plte(ctx.get(), &plte);
+    if (err) fail("cannot read the palette", err);
+    check_palette_indices(data, size, name, ihdr, plte.n_entries);
+  }
   // Read on to IEND so CRC errors in chunks after the image data are caught as well.
   err = spng_decode_chunks(ctx.get());
   if (err) fail("corrupt chunk after the image data", err);

@@ -240,7 +240,7 @@ void apply_material_overrides(const SceneFileReader& r, const JsonNode& node,
   auto path = [&](const char* key) {
     std::string value = r.string(node, key, "");
     if (value == "checker") return value;
-    return (std::filesystem::path(folder) / value).lexically_normal().string();
+    return path_beside(folder, value);
   };
   auto map = [&](const char* key, bool srgb, int& slot) {
     if (SceneFileReader::find(node, key)) slot = builder.texture(path(key), srgb);
@@ -300,7 +300,7 @@ void read_object(const SceneFileReader& r, const JsonNode& node, const std::stri
       if (primitive_keys.count(key)) r.fail(value, quoted_key(key) + " applies only to primitives");
     NormalsMode mode = r.choice(node, "normals", NormalsMode::kFile);
     r.expect_kind(*mesh, Kind::kString, "\"mesh\"");
-    std::string path = (std::filesystem::path(folder) / mesh->string).lexically_normal().string();
+    std::string path = path_beside(folder, mesh->string);
     const SceneBuilder::LoadedModel& model = builder.model(path, mode);
     object.geometry = model.geometry;
     add_material(builder.from_mtl(nullptr));
@@ -446,6 +446,18 @@ std::unique_ptr<SceneData> load_bare_model(const std::string& path, const LoadOp
   scene->options.cull = CullMode::kNone;
   scene->camera.fit_depth_range = true;
   frame_scene(*scene, Orbit{});
+  // Coordinates near float's end (±3e38) put the camera that frames them beyond it: say so here,
+  // of the model, rather than blame a camera the user never set.
+  for (float c : scene->camera.position)
+    if (!std::isfinite(c)) {
+      glm::vec3 lo, hi;
+      scene->world_bounds(lo, hi);
+      throw InputError(path, 0,
+                       fmt::format("coordinates reach ({:g}, {:g}, {:g})..({:g}, {:g}, {:g}): too "
+                                   "large to frame (a camera to see them would stand beyond "
+                                   "float range)",
+                                   lo.x, lo.y, lo.z, hi.x, hi.y, hi.z));
+    }
   scene->warnings = diagnostics.warnings();
   return scene;
 }

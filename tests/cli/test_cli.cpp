@@ -823,3 +823,25 @@ TEST_F(CliTest, OutputsThatAreInputsAreRefused) {
   expect_input_error({"render", "scene.json", "-o", "alias.png"},
                      "error: alias.png: is one of the scene's own inputs (tex.png)");
 }
+
+// Issue 21, item 6: the real cause, and the path as the user wrote it.
+TEST_F(CliTest, MessagesNameTheRealCause) {
+  // A bare model at float's end: the model is at fault, not a camera the user never set.
+  write("far.obj", "v 3e38 3e38 3e38\nv -3e38 -3e38 -3e38\nv 3e38 -3e38 0\nf 1 2 3\n");
+  expect_input_error({"render", "far.obj", "-o", "out.png"},
+                     "error: far.obj: coordinates reach (-3e+38, -3e+38, -3e+38)..(3e+38, 3e+38, "
+                     "3e+38): too large to frame");
+  // A mesh named through a link to a folder and "..": followed as the file system does, not
+  // folded as text (dl/../m.obj is deep/../m.obj = other/m.obj, not ./m.obj).
+  std::filesystem::create_directories(path("other/deep"));
+  write("other/m.obj", triangle_obj());
+  std::filesystem::create_directory_symlink("other/deep", path("dl"));
+  write("linked.json", "{\"ambient\": [1, 1, 1], \"objects\": [{\"mesh\": \"dl/../m.obj\"}]}");
+  const RunResult linked = run({"render", "linked.json", "-o", "linked.png", "--size", "16x16"});
+  EXPECT_EQ(linked.exit_code, 0) << describe({"render", "linked.json"}, linked);
+  // An output name of 254 characters (a file system's limit is 255) still has a temporary.
+  const std::string long_name = std::string(250, 'a') + ".png";
+  const RunResult named = run({"render", "demo", "-o", long_name, "--size", "8x8"});
+  EXPECT_EQ(named.exit_code, 0) << named.err;
+  EXPECT_TRUE(is_png(path(long_name)));
+}

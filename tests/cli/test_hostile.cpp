@@ -342,7 +342,7 @@ std::vector<Case> hostile_cases(const fs::path& root) {
         write_file(outside / "m.obj", kOneTriangle);
         write_file(dir / "scene.json", meshed("sub/../../outside/m.obj"));
       },
-      {"scene.json", "--sandbox", "."}, "../outside/m.obj: ");
+      {"scene.json", "--sandbox", "."}, "sub/../../outside/m.obj: ");  // as the scene wrote it
   const std::string absolute = (root / "outside" / "m.obj").string();
   add(
       "mesh at an absolute path outside the sandbox",

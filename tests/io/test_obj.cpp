@@ -220,8 +220,8 @@ TEST(ObjLoader, TexturePathsAreResolvedAgainstTheMtlFolder) {
   const std::string folder = (fs::path(dir) / "materials").lexically_normal().generic_string();
   const ObjMaterial& wood = m.materials[0];
   EXPECT_EQ(wood.map_kd, folder + "/textures/oak wood.png");
-  EXPECT_EQ(wood.map_ks,
-            (fs::path(dir) / "shared/spec map.png").lexically_normal().generic_string());
+  // As the MTL wrote it, beside the MTL: not folded as text (through a link, ".." is elsewhere).
+  EXPECT_EQ(wood.map_ks, folder + "/../shared/spec map.png");
   EXPECT_EQ(wood.map_ke, folder + "/glow.png");
   EXPECT_EQ(wood.map_d, folder + "/alpha.png");
   EXPECT_EQ(wood.map_bump, folder + "/normal map.png");
