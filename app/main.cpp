@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <new>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -36,7 +37,9 @@ struct RenderFlags {
   std::string map_kd, map_normal;
   bool strict = false;
   bool cache_shadows = false;
-  facet::Limits limits;
+  // SPEC §2's defaults, lowered to the memory this process may use; each --max-* flag replaces
+  // its own.
+  facet::Limits limits = facet::Limits::for_this_process();
 };
 
 // A whole number of text, all of it, that fits `T`: no sign for an unsigned T, no wrap-around
@@ -496,6 +499,17 @@ int main(int argc, char** argv) {
   } catch (const facet::InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
+  } catch (const std::bad_alloc&) {
+    // What the limits did not foresee: named at the input, with what to do about it.
+    const RenderFlags& flags = render->parsed()     ? render_flags
+                               : bench->parsed()    ? bench_flags
+                               : view_app->parsed() ? view_flags
+                                                    : info_flags;
+    fmt::print(stderr,
+               "error: {}: out of memory (lower the --max-* limits, or give the process more "
+               "memory)\n",
+               flags.input);
+    return 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 1;

@@ -190,6 +190,18 @@ struct Limits {
   // When not empty, every file read (scene, models, MTL, textures) must resolve, symlinks and
   // ".." followed, to a path inside this folder; anything else is a LimitError naming the path.
   std::string sandbox;
+
+  // The defaults above, lowered to fit the memory this process may really use: the least of
+  // its address-space limit (RLIMIT_AS), its cgroup's memory.max and the physical memory. A
+  // quarter of that each for decoded textures and triangles (at kBytesPerTriangle), half for a
+  // frame, so
+  // that an input the machine cannot hold is refused before its large allocation instead of
+  // ending in an out-of-memory kill. What `facet` uses where no --max-* flag is given.
+  static Limits for_this_process();
+  // Peak memory per triangle of a loaded and rendered mesh (positions, normals, uvs, tangents,
+  // indices, the parse's arrays and a frame's vertex and setup outputs), measured on the
+  // shared scans with `facet render --stats`.
+  static constexpr uint64_t kBytesPerTriangle = 640;
 };
 
 struct LoadOptions {

@@ -222,7 +222,9 @@ std::vector<Case> hostile_cases(const fs::path& root) {
         }();
         for (int i = 0; i < 100; ++i) out << faces;
       },
-      {"m.obj"}, "m.obj:8000002: ");
+      // The line of the first triangle over the limit, which under this test's 1 GiB address
+      // space is Limits::for_this_process's (a quarter of it at 640 bytes a triangle: 419,430).
+      {"m.obj"}, "m.obj:419432: ");
   add(
       "obj claiming 2 GiB + 1 bytes (sparse)",
       [](const fs::path& dir, const fs::path&) {
@@ -651,6 +653,56 @@ TEST(Hostile, SandboxSwapRaceNeverEscapes) {
   EXPECT_EQ(other, 0);
   EXPECT_GT(inside, 0);
   EXPECT_GT(refused, 0);
+}
+
+}  // namespace
+
+namespace {
+
+// Issue 21, item 2: under a 2 GiB address space and the default limits, which facet lowers to
+// the memory the process may use (Limits::for_this_process), the bombs are refused from their
+// headers: a 12000×12000 PNG of zeros (about 0.4 MB), the same size declared by a 17-byte JPEG
+// and by a 4.5 MB RLE TGA, and an OBJ of a million faces on one triangle. Each exits 2 with one
+// line naming its file in under 2 s of processor time: no bad_alloc, no exit 1, no kill.
+TEST(Hostile, BombsUnderTwoGiBAreRefusedBeforeTheirAllocation) {
+  if (facet::test::kSanitizerBuild)
+    GTEST_SKIP() << "a sanitizer reserves terabytes of address space";
+  const fs::path io = facet::test::scratch_dir("bombs.io");
+  std::string rle;  // 12000² pixels as RLE packets of 128 grey-ish pixels
+  for (uint64_t p = 0; p < 12000ull * 12000 / 128; ++p) rle += std::string("\xFF\x10\x20\x30", 4);
+  std::string faces = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  for (int i = 0; i < 1000000; ++i) faces += "f 1 2 3\n";
+  const struct {
+    std::string name, bytes, error;
+  } cases[] = {
+      {"zeros.png", zero_png(12000, 12000, 8, 2, 36000), "zeros.png: image is 12000x12000"},
+      {"big.jpg",
+       std::string("\xFF\xD8\xFF\xC0\x00\x0B\x08\x2E\xE0\x2E\xE0\x01\x01\x11\x00\xFF\xD9", 17),
+       "big.jpg: image is 12000x12000"},
+      {"big.tga", tga(10, 12000, 12000, 24, rle), "big.tga: image is 12000x12000"},
+      {"faces.obj", faces, "faces.obj:"},
+  };
+  facet::test::RunOptions two_gib;
+  two_gib.address_space_bytes = 2ull << 30;
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    const fs::path dir = facet::test::scratch_dir("bombs." + c.name);
+    write_file(dir / c.name, c.bytes);
+    std::vector<std::string> args = {"render", c.name, "-o", "out.png", "--size", "64x48"};
+    if (c.name != "faces.obj") {
+      write_file(dir / "scene.json", textured(c.name));
+      args[1] = "scene.json";
+    }
+    const facet::test::RunResult r =
+        facet::test::run_facet(args, dir.string(), io.string(), two_gib);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(r.err.rfind("error: " + c.error, 0), 0u) << r.err;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+    EXPECT_LT(r.cpu_s, 2.0);
+    EXPECT_FALSE(fs::exists(dir / "out.png"));
+    std::printf("  %s (%zu bytes): exit %d in %.3f s of CPU, peak %ld MB: %s", c.name.c_str(),
+                c.bytes.size(), r.exit_code, r.cpu_s, r.max_rss_kb / 1024, r.err.c_str());
+  }
 }
 
 }  // namespace
