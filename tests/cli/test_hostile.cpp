@@ -222,9 +222,10 @@ std::vector<Case> hostile_cases(const fs::path& root) {
         }();
         for (int i = 0; i < 100; ++i) out << faces;
       },
-      // The line of the first triangle over the limit, which under this test's 1 GiB address
-      // space is Limits::for_this_process's (a quarter of it at 640 bytes a triangle: 419,430).
-      {"m.obj"}, "m.obj:419432: ");
+      // The line of the first triangle over the limit: under this test's 1 GiB address space,
+      // Limits::for_this_process's (a quarter of it at 640 bytes a triangle: 419,430); a
+      // sanitizer build runs without that limit, so with the default 8,000,000.
+      {"m.obj"}, facet::test::kSanitizerBuild ? "m.obj:8000002: " : "m.obj:419432: ");
   add(
       "obj claiming 2 GiB + 1 bytes (sparse)",
       [](const fs::path& dir, const fs::path&) {
