@@ -683,13 +683,19 @@ TEST(Hostile, BombsUnderTwoGiBAreRefusedBeforeTheirAllocation) {
       {"big.tga", tga(10, 12000, 12000, 24, rle), "big.tga: image is 12000x12000"},
       {"faces.obj", faces, "faces.obj:"},
   };
+  // A sanitizer reserves terabytes of address space, so no RLIMIT_AS can apply there: it is
+  // given the limits a 2 GiB process derives instead (a quarter each for textures and for
+  // triangles at 640 bytes), which is what is being checked.
   facet::test::RunOptions two_gib;
-  two_gib.address_space_bytes = 2ull << 30;
+  if (!facet::test::kSanitizerBuild) two_gib.address_space_bytes = 2ull << 30;
+  const std::vector<std::string> derived = {"--max-texture-memory", "536870912", "--max-triangles",
+                                            "838860"};
   for (const auto& c : cases) {
     SCOPED_TRACE(c.name);
     const fs::path dir = facet::test::scratch_dir("bombs." + c.name);
     write_file(dir / c.name, c.bytes);
     std::vector<std::string> args = {"render", c.name, "-o", "out.png", "--size", "64x48"};
+    if (facet::test::kSanitizerBuild) args.insert(args.end(), derived.begin(), derived.end());
     if (c.name != "faces.obj") {
       write_file(dir / "scene.json", textured(c.name));
       args[1] = "scene.json";
@@ -699,7 +705,7 @@ TEST(Hostile, BombsUnderTwoGiBAreRefusedBeforeTheirAllocation) {
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_EQ(r.err.rfind("error: " + c.error, 0), 0u) << r.err;
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
-    EXPECT_LT(r.cpu_s, 2.0);
+    EXPECT_LT(r.cpu_s, facet::test::kSanitizerBuild ? 20.0 : 2.0);
     EXPECT_FALSE(fs::exists(dir / "out.png"));
     std::printf("  %s (%zu bytes): exit %d in %.3f s of CPU, peak %ld MB: %s", c.name.c_str(),
                 c.bytes.size(), r.exit_code, r.cpu_s, r.max_rss_kb / 1024, r.err.c_str());
