@@ -666,8 +666,6 @@ namespace {
 // and by a 4.5 MB RLE TGA, and an OBJ of a million faces on one triangle. Each exits 2 with one
 // line naming its file in under 2 s of processor time: no bad_alloc, no exit 1, no kill.
 TEST(Hostile, BombsUnderTwoGiBAreRefusedBeforeTheirAllocation) {
-  if (facet::test::kSanitizerBuild)
-    GTEST_SKIP() << "a sanitizer reserves terabytes of address space";
   const fs::path io = facet::test::scratch_dir("bombs.io");
   std::string rle;  // 12000² pixels as RLE packets of 128 grey-ish pixels
   for (uint64_t p = 0; p < 12000ull * 12000 / 128; ++p) rle += std::string("\xFF\x10\x20\x30", 4);
