@@ -1,8 +1,10 @@
 #include "scene/json_reader.h"
 
+#include <algorithm>
+#include <cstdint>
 #include <iterator>
 #include <nlohmann/json.hpp>
-#include <unordered_set>
+#include <string_view>
 
 #include "core/diagnostics.h"
 
@@ -44,12 +46,64 @@ class LineCountingIterator {
   Cursor* cursor_;
 };
 
+// The names of one object's members, as an open-addressed table of (hash, member index) pairs:
+// 8 bytes a key and no allocation per key, so that a check of n keys is O(n) in cache misses as
+// well as in steps (a node-based std::unordered_set of 1.6 M strings was a third of the parse).
+class MemberNameSet {
+ public:
+  void clear() {
+    slots_.clear();
+    count_ = 0;
+  }
+  bool empty() const { return count_ == 0; }
+  // Adds members[index]'s name unless an earlier member has it; `name` is that name, given
+  // before the member itself is appended.
+  bool insert(std::string_view name, uint32_t index, const std::vector<JsonMember>& members) {
+    if ((count_ + 1) * 2 > slots_.size()) grow();
+    const uint32_t hash = hash_of(name);
+    for (size_t at = hash & (slots_.size() - 1);; at = (at + 1) & (slots_.size() - 1)) {
+      Slot& slot = slots_[at];
+      if (slot.index_plus_one == 0) {
+        slot = {hash, index + 1};
+        ++count_;
+        return true;
+      }
+      if (slot.hash == hash && members[slot.index_plus_one - 1].first == name) return false;
+    }
+  }
+
+ private:
+  struct Slot {
+    uint32_t hash = 0;
+    uint32_t index_plus_one = 0;  // 0: empty
+  };
+  static uint32_t hash_of(std::string_view name) {
+    const uint64_t hash = std::hash<std::string_view>{}(name);
+    return uint32_t(hash ^ (hash >> 32));
+  }
+  // Doubles the table (at most half full, so probes stay short) and re-places every slot by
+  // its stored hash.
+  void grow() {
+    std::vector<Slot> old = std::move(slots_);
+    slots_.assign(std::max<size_t>(64, old.size() * 2), Slot{});
+    for (const Slot& slot : old) {
+      if (slot.index_plus_one == 0) continue;
+      size_t at = slot.hash & (slots_.size() - 1);
+      while (slots_[at].index_plus_one != 0) at = (at + 1) & (slots_.size() - 1);
+      slots_[at] = slot;
+    }
+  }
+
+  std::vector<Slot> slots_;  // a power of two long
+  size_t count_ = 0;
+};
+
 // Builds the JsonNode tree from nlohmann's SAX events.
 class TreeBuilder : public nlohmann::json_sax<nlohmann::json> {
  public:
   TreeBuilder(const std::string& text, const std::string& file,
-              LineCountingIterator::Cursor* cursor)
-      : text_(text), file_(file), cursor_(cursor) {}
+              LineCountingIterator::Cursor* cursor, uint64_t max_values)
+      : text_(text), file_(file), cursor_(cursor), max_values_(max_values) {}
 
   JsonNode root;
 
@@ -116,30 +170,30 @@ class TreeBuilder : public nlohmann::json_sax<nlohmann::json> {
     return true;
   }
   // Whether the innermost open object has no member `key` yet: a scan of its members while it
-  // has few, then a set of their keys (one per nesting depth, reused), so that an object of n
+  // has few, then a set of their names (one per nesting depth, reused), so that an object of n
   // keys is read in O(n), not O(n²).
   bool is_new_key(const std::string& key) {
     constexpr size_t kScannedMembers = 16;
-    const JsonNode& object = *stack_.back();
-    if (object.members.size() < kScannedMembers) {
-      for (const auto& member : object.members)
+    const std::vector<JsonMember>& members = stack_.back()->members;
+    if (members.size() < kScannedMembers) {
+      for (const auto& member : members)
         if (member.first == key) return false;
       return true;
     }
     const size_t depth = stack_.size() - 1;
     if (key_sets_.size() <= depth) key_sets_.resize(depth + 1);
-    std::unordered_set<std::string>& keys = key_sets_[depth];
-    if (keys.empty())
-      for (const auto& member : object.members) keys.insert(member.first);
-    return keys.insert(key).second;
+    MemberNameSet& names = key_sets_[depth];
+    if (names.empty())
+      for (uint32_t i = 0; i < members.size(); ++i) names.insert(members[i].first, i, members);
+    return names.insert(key, uint32_t(members.size()), members);
   }
   bool add(JsonNode node, int line) {
     place(std::move(node), line);
     return true;
   }
   JsonNode* place(JsonNode node, int line) {
-    if (++values_ > kMaxJsonValues)
-      throw LimitError(file_, line, "more than " + std::to_string(kMaxJsonValues) + " JSON values");
+    if (++values_ > max_values_)
+      throw LimitError(file_, line, "more than " + std::to_string(max_values_) + " JSON values");
     node.line = line;
     if (stack_.empty()) {
       root = std::move(node);
@@ -161,8 +215,9 @@ class TreeBuilder : public nlohmann::json_sax<nlohmann::json> {
   // Pointers into the tree stay valid: a container is only appended to while it is the
   // innermost open one, and its children's storage is not touched after they close.
   std::vector<JsonNode*> stack_;
-  std::vector<std::unordered_set<std::string>> key_sets_;  // is_new_key's, per depth
+  std::vector<MemberNameSet> key_sets_;  // is_new_key's, per depth
   uint64_t values_ = 0;
+  uint64_t max_values_;
   std::string pending_key_;
   int pending_key_line_ = 0;
 };
@@ -187,9 +242,9 @@ const char* json_kind_name(JsonNode::Kind kind) {
   return "?";
 }
 
-JsonNode parse_json(const std::string& text, const std::string& file) {
+JsonNode parse_json(const std::string& text, const std::string& file, uint64_t max_values) {
   LineCountingIterator::Cursor cursor;
-  TreeBuilder builder(text, file, &cursor);
+  TreeBuilder builder(text, file, &cursor, max_values);
   LineCountingIterator first(text.data(), &cursor), last(text.data() + text.size(), &cursor);
   nlohmann::json::sax_parse(first, last, &builder);
   return std::move(builder.root);

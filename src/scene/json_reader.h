@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "facet/facet.h"
+
 namespace facet {
 
 struct JsonMember;
@@ -35,10 +37,11 @@ const char* json_kind_name(JsonNode::Kind kind);
 
 // Parses `text`; throws InputError("FILE:LINE: ...") for a syntax error or a duplicate key, and
 // LimitError for nesting deeper than kMaxJsonDepth (a hostile file cannot exhaust the stack) or
-// more than kMaxJsonValues values (each node costs ~100 bytes: a 2 GiB file of "[0,0,0,..."
-// would otherwise become a tree of 100 GiB; a real scene has a few thousand).
+// more than max_values values (Limits::max_json_values: each node costs ~100 bytes, and a 2 GiB
+// file of "[0,0,0,..." would otherwise become a tree of 100 GiB; a real scene has a few
+// thousand).
 constexpr int kMaxJsonDepth = 64;
-constexpr uint64_t kMaxJsonValues = 1'000'000;
-JsonNode parse_json(const std::string& text, const std::string& file);
+JsonNode parse_json(const std::string& text, const std::string& file,
+                    uint64_t max_values = Limits{}.max_json_values);
 
 }  // namespace facet

@@ -376,7 +376,7 @@ std::unique_ptr<SceneData> load_scene_text(const std::string& text, const std::s
     throw InputError(path, 0,
                      "--up-axis, --map-kd and --map-normal apply to bare models; a scene file "
                      "rotates its objects and gives their materials' maps itself");
-  JsonNode root = parse_json(text, path);
+  JsonNode root = parse_json(text, path, options.limits.max_json_values);
   SceneFileReader r(path);
   r.expect_keys(root, "the scene", {"camera", "image", "render", "ambient", "lights", "objects"});
 
