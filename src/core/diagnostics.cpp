@@ -33,7 +33,18 @@ InputError::InputError(const std::string& file, int line, const std::string& mes
 
 void Diagnostics::warn(const std::string& file, int line, const std::string& message) {
   if (strict_) throw InputError(file, line, message);
-  warnings_.push_back(locate(file, line, message));
+  if (warnings_.size() < kMaxKept) {
+    warnings_.push_back(locate(file, line, message));
+    return;
+  }
+  ++not_kept_;
+  const std::string count = std::to_string(not_kept_) + " more warning" +
+                            (not_kept_ == 1 ? "" : "s") + " not shown (the first " +
+                            std::to_string(kMaxKept) + " are)";
+  if (not_kept_ == 1)
+    warnings_.push_back(locate(file, 0, count));
+  else
+    warnings_.back() = locate(file, 0, count);
 }
 
 }  // namespace facet

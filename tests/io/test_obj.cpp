@@ -695,7 +695,12 @@ TEST(LoaderScaling, HundredThousandUsemtlNamesLoadInUnderTwoSeconds) {
     diagnostics = each;
   });
   ASSERT_EQ(model.triangle_material.size(), 100000u);
-  EXPECT_EQ(diagnostics.warnings().size(), 100000u);  // each name is unknown
+  // Each name is unknown: the first Diagnostics::kMaxKept warnings, then one that counts the rest.
+  ASSERT_EQ(diagnostics.warnings().size(), Diagnostics::kMaxKept + 1);
+  EXPECT_TRUE(contains(diagnostics.warnings()[0], "m.obj:4: unknown material 'm0'"))
+      << diagnostics.warnings()[0];
+  EXPECT_EQ(diagnostics.warnings().back(),
+            path + ": 99000 more warnings not shown (the first 1000 are)");
   if (!test::kSanitizerBuild) {
     EXPECT_LT(seconds, 2.0) << "100k usemtl names";
   }
