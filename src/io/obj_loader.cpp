@@ -303,6 +303,13 @@ class MtlParser {
         names_(names) {}
 
   void parse(std::string_view text) {
+    // The name table sized once (for up to 4M names, 32 MB of buckets) from a count of the
+    // keyword, so that a library of millions of materials is not rehashed a table at a time.
+    size_t newmtls = 0;
+    for (size_t at = text.find("newmtl"); at != std::string_view::npos && newmtls < (1u << 22);
+         at = text.find("newmtl", at + 6))
+      ++newmtls;
+    names_.reserve(names_.size() + newmtls);
     LineReader reader(text);
     std::string_view line;
     while (reader.next(line, line_)) statement(line);
@@ -495,7 +502,7 @@ class MtlParser {
 // ---------------------------------------------------------------------------------------------
 // OBJ
 
-enum class Keyword { kNone, kV, kVt, kVn, kF, kOther };
+enum class Keyword { kNone, kV, kVt, kVn, kF, kUsemtl, kOther };
 
 Keyword classify(std::string_view key) {
   if (key.empty()) return Keyword::kNone;
@@ -505,6 +512,8 @@ Keyword classify(std::string_view key) {
   } else if (key.size() == 2 && key[0] == 'v') {
     if (key[1] == 't') return Keyword::kVt;
     if (key[1] == 'n') return Keyword::kVn;
+  } else if (key == "usemtl") {
+    return Keyword::kUsemtl;
   }
   return Keyword::kOther;
 }
@@ -514,6 +523,7 @@ Keyword classify(std::string_view key) {
 // vertices defined later in the file (as tinyobjloader allows).
 struct Counts {
   uint64_t positions = 0, uvs = 0, normals = 0, triangles = 0;
+  uint64_t usemtls = 0;  // statements, so at least the distinct names among them
 };
 
 // is_space as one table load, for the pre-scan below (a plain array: even std::array's
@@ -591,6 +601,9 @@ Counts prescan(std::string_view text, const std::string& path, const Limits& lim
       case Keyword::kVn:
         ++counts.normals;
         break;
+      case Keyword::kUsemtl:
+        ++counts.usemtls;
+        break;
       case Keyword::kF:
         if (tokens >= 4) counts.triangles += tokens - 3;  // corners - 2
         if (counts.triangles > limits.max_triangles) {
@@ -630,6 +643,9 @@ class ObjParser {
     model_.normals.reserve(counts_.normals);
     model_.corners.reserve(counts_.triangles * 3);
     model_.triangle_material.reserve(counts_.triangles);
+    // Sized once for up to 4M names (32 MB of buckets): a file with a name per face would
+    // otherwise rehash them all a table at a time; past that, growth is still amortized.
+    used_slots_.reserve(std::min<uint64_t>(counts_.usemtls, 1 << 22));
 
     LineReader reader(text);
     std::string_view line;
@@ -681,6 +697,7 @@ class ObjParser {
       case Keyword::kF:
         face(rest);
         return;
+      case Keyword::kUsemtl:
       case Keyword::kOther:
         break;
     }

@@ -41,9 +41,22 @@ float load_f32_le(const unsigned char* p) {
 class Welder {
  public:
   Welder(std::vector<glm::vec3>& positions, size_t expected) : positions_(positions) {
+    reserve(expected);
+  }
+
+  // Sizes the table for `expected` positions, before the first is added.
+  void reserve(size_t expected) {
     size_t capacity = 16;
     while (capacity < 2 * expected) capacity *= 2;
     slots_.assign(capacity, -1);
+  }
+
+  // Asks for the slot where `p` will be looked up: a table larger than the cache costs a
+  // memory round trip per corner, which a prefetch a few facets ahead overlaps with the work.
+  void prefetch(const unsigned char* p) const {
+    uint32_t bits[3];
+    std::memcpy(bits, p, sizeof bits);
+    __builtin_prefetch(&slots_[hash(bits) & (slots_.size() - 1)]);
   }
 
   int add(const glm::vec3& p) {
@@ -121,8 +134,12 @@ MeshFile parse_binary(std::string_view bytes, const std::string& path, const Lim
   // Closed meshes share each position among about six corners; the table grows if not.
   model.positions.reserve(size_t(count) / 2 + 3);
   Welder welder(model.positions, size_t(count) / 2 + 3);
+  constexpr uint32_t kPrefetchAhead = 8;  // facets
   for (uint32_t i = 0; i < count; ++i) {
     const unsigned char* facet = data + kBinaryPreamble + size_t(i) * kFacetBytes;
+    if (i + kPrefetchAhead < count)
+      for (int k = 0; k < 3; ++k)
+        welder.prefetch(facet + kPrefetchAhead * kFacetBytes + 12 * (k + 1));
     glm::vec3 corner[3];
     for (int k = 0; k < 3; ++k) {
       const unsigned char* v = facet + 12 * (k + 1);  // after the normal
@@ -159,6 +176,9 @@ class AsciiParser {
     const uint64_t most =
         std::min<uint64_t>(text_.size() / kMinAsciiFacetBytes, limits_.max_triangles);
     model_.corners.reserve(size_t(most) * 3);
+    // As for binary STL: about six corners to a position in a closed mesh.
+    model_.positions.reserve(size_t(most) / 2 + 3);
+    welder_.reserve(size_t(most) / 2 + 3);
     text::Lines lines(text_, text_.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0, 1);
     std::string_view line;
     while (lines.next(line, line_)) statement(line);
