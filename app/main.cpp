@@ -9,6 +9,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <new>
 #include <optional>
@@ -479,6 +480,17 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
+  }
+
+  // Pins the kernels before anything dispatches: tests that compare bytes across machines (the
+  // Windows build under Wine tops out at SSE4) set it.
+  if (const char* simd = std::getenv("FACET_SIMD"); simd && *simd) {
+    if (!facet::cap_simd_target(simd)) {
+      fmt::print(stderr,
+                 "error: FACET_SIMD: '{}' is not a SIMD target this CPU and build have ({})\n",
+                 simd, facet::simd_targets_compiled());
+      return 2;
+    }
   }
 
   try {

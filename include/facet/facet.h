@@ -187,6 +187,8 @@ struct Limits {
   // Estimated working memory of one frame: sample buffers (image × ssaa² × msaa), the output
   // buffers and every shadow map. The default fits SPEC's largest image (16384², msaa 1).
   uint64_t max_frame_bytes = 16ull << 30;
+  // Values (numbers, strings, arrays, objects) in a scene file: about 100 bytes each once read.
+  uint64_t max_json_values = 1'000'000;
   // When not empty, every file read (scene, models, MTL, textures) must resolve, symlinks and
   // ".." followed, to a path inside this folder; anything else is a LimitError naming the path.
   std::string sandbox;
@@ -324,6 +326,10 @@ const char* build_type();
 // compiled in, space-separated.
 const char* simd_target();
 const char* simd_targets_compiled();
+// Keeps the kernels to the target `name` ("SSE4", any case) or an older one, so that different
+// CPUs render the same bytes; false, changing nothing, unless `name` is compiled in and this CPU
+// has it. The CLI calls it with the environment variable FACET_SIMD.
+bool cap_simd_target(const char* name);
 // Whether the CUDA backend is compiled in and, if so, the GPU it would use or why none is usable:
 // "not compiled in", "NVIDIA H100 80GB HBM3 (sm_90)", "compiled in; no usable GPU: …".
 std::string cuda_status();

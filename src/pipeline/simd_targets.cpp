@@ -19,7 +19,11 @@ const char* TargetName() {
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
+#include <strings.h>
+
 #include <string>
+
+#include "facet/facet.h"
 
 namespace facet {
 
@@ -37,6 +41,21 @@ const char* simd_compiled_targets() {
     return list;
   }();
   return names.c_str();
+}
+
+bool cap_simd_target(const char* name) {
+  simd_compiled_targets();  // the list stays what this CPU and build have, not what is kept
+  for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
+    if (strcasecmp(name, hwy::TargetName(target)) != 0) continue;
+#if !HWY_COMPILE_ONLY_STATIC  // else the one target compiled is the one there is
+    // Highway's bits order the targets: every lower bit is a better one. Here DisableTargets
+    // and a ChosenTarget update left facet's kernels on AVX2 (Highway 1.0.3; measured with
+    // `facet bench`), so this is the call Highway's own per-target tests make.
+    hwy::SetSupportedTargetsForTest(hwy::SupportedTargets() & ~(target - 1));
+#endif
+    return true;
+  }
+  return false;
 }
 
 }  // namespace facet

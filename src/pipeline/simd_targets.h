@@ -8,5 +8,6 @@ namespace facet {
 // ("AVX2 SSE4 SSSE3 SCALAR").
 const char* simd_target_name();
 const char* simd_compiled_targets();
+// cap_simd_target (facet.h) is defined beside them, in simd_targets.cpp.
 
 }  // namespace facet
