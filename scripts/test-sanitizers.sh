@@ -25,13 +25,14 @@ for job in "${jobs[@]}"; do
     asan)
       build asan
       # Left out: the mutation check of the golden thresholds (it tests the thresholds, not
-      # facet's memory; the release suite runs it), and the two window tests that drive the
-      # viewer (a sanitized viewer draws under 1 frame/s, and their waits are hang guards sized
-      # for a release build). The golden tests run without leak checking: their
-      # reference renderer is Mesa's llvmpipe, which leaks a little at exit (facet's own leaks
-      # are checked by every other test).
+      # facet's memory; the release suite runs it), the two window tests that drive the viewer
+      # (a sanitized viewer draws under 1 frame/s, and their waits are hang guards sized for a
+      # release build) and golden_wine (it compares two builds' arithmetic, facet.exe against
+      # Linux; a sanitized build would only be slower). The golden tests run without leak
+      # checking: their reference renderer is Mesa's llvmpipe, which leaks a little at exit
+      # (facet's own leaks are checked by every other test).
       ctest --preset asan -j"$(nproc)" --timeout 1200 -LE 'golden|mutation' \
-        -E '^viewer_(keys|matches_render)$' >"$log" 2>&1 || fail "asan tests failed"
+        -E '^(viewer_(keys|matches_render)|golden_wine)$' >"$log" 2>&1 || fail "asan tests failed"
       summary=$(grep -E 'tests passed' "$log")
       skips=$(scripts/check-skips.sh "$log") || fail "asan: $skips"
       ASAN_OPTIONS=detect_leaks=0 ctest --preset asan -j"$(nproc)" --timeout 1200 -L golden \

@@ -6,20 +6,29 @@ include(GoogleTest)
 get_filename_component(FACET_SHARED ${CMAKE_SOURCE_DIR}/../shared ABSOLUTE)
 
 # One test binary per layer, so each layer's tests build without the others.
+# SERIAL: its tests run alone (CTest's RUN_SERIAL).
 function(facet_tests name dir)
+  cmake_parse_arguments(PARSE_ARGV 2 arg "SERIAL" "" "")
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   add_executable(${name} ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${arg_UNPARSED_ARGUMENTS} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE FACET_SHARED_DIR="${FACET_SHARED}"
                                              FACET_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(arg_SERIAL)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 # test_io builds PNGs and test_hostile deflates its decompression bombs.
 find_package(ZLIB REQUIRED)
 facet_tests(test_io io facet_io ZLIB::ZLIB)
 facet_tests(test_scene scene facet_scene)
+# Each loader's CPU time against ten times its input (issue 21), alone: another test's load on
+# the shared cache would shift a ratio.
+facet_tests(test_scaling scaling facet_scene SERIAL)
 facet_tests(test_shading shading facet_shading hwy::hwy)
 facet_tests(test_pipeline pipeline facet_pipeline facet)
 # SPEC §2's defaults for bare models (issue 16): framing, the light rig, warnings, through the API.
@@ -60,8 +69,20 @@ if(FACET_VIEWER)
   add_test(NAME viewer_wine COMMAND Python3::Interpreter ${viewer_dir}/test_view_wine.py
                                     $<TARGET_FILE:facet_cli> ${FACET_WINDOWS_EXE}
                                     ${CMAKE_CURRENT_BINARY_DIR}/viewer_wine)
-  # The window tests time key presses: keep other tests' load off them.
+  # Issue 21: the Windows build's CLI under Wine renders every golden scene (all of them: none
+  # needs the ray shadows it lacks) as the Linux build does, both on SSE4, PSNR >= 50 dB.
+  if(TARGET facet_reference)
+    add_test(NAME golden_wine
+             COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/golden/run_golden.py --all
+                     --wine ${FACET_WINDOWS_EXE} --facet $<TARGET_FILE:facet_cli>
+                     --reference $<TARGET_FILE:facet_reference> --shared ${FACET_SHARED}
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/golden_wine)
+  endif()
+  # The window tests time key presses: keep other tests' load off them; Wine is slow to start.
   set_tests_properties(viewer_keys viewer_matches_render viewer_wine PROPERTIES
                        SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 600)
+  if(TEST golden_wine)
+    set_tests_properties(golden_wine PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+  endif()
   add_dependencies(test_present facet_cli)
 endif()

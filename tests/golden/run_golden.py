@@ -21,6 +21,7 @@ Exit codes: 0 pass, 1 fail, 77 skipped (the scene needs ../shared/assets, which 
 FACET_REQUIRE_ASSETS is not 1).
 """
 import argparse
+import contextlib
 import json
 import math
 import os
@@ -38,12 +39,13 @@ SKIP = 77
 SAMPLES = {1: [(0, 0)], 4: [(-2, -6), (6, -2), (-6, 2), (2, 6)]}
 
 
-def run(command, log_path):
+def run(command, log_path, env=None):
     with open(log_path, "w") as log:
         log.write(" ".join(command) + "\n")
         log.flush()
         started = time.monotonic()
-        result = subprocess.run(command, stdout=log, stderr=subprocess.STDOUT)
+        result = subprocess.run(command, stdout=log, stderr=subprocess.STDOUT, env=env,
+                                timeout=600)
         log.write(f"exit {result.returncode} after {time.monotonic() - started:.2f} s\n")
     if result.returncode != 0:
         with open(log_path) as log:
@@ -204,8 +206,10 @@ def print_derived(entries, out):
 
 # --cuda (issue 8): the CUDA backend against facet's own CPU backend, on a machine with a GPU.
 # Both rasterize with the same snapped fixed-point coverage, so only float rounding in shading
-# may differ.
-CUDA_MIN_PSNR = 50.0
+# may differ. --wine (issue 21): the Windows build's CLI under Wine against the Linux build, both
+# kept to the SSE4 kernels (FACET_SIMD; the Windows build has no AVX2, PITFALLS.md): the same
+# code from two compilers and C libraries, so again only rounding may differ.
+PEER_MIN_PSNR = 50.0
 
 
 def cuda_usable(facet):
@@ -213,27 +217,56 @@ def cuda_usable(facet):
     return "CUDA backend: compiled in; GPU" in version
 
 
-def run_cuda_test(entry, args, scene, flags, out):
-    name = "cuda." + entry["name"]
-    cpu_png, cuda_png = os.path.join(out, "cpu.png"), os.path.join(out, "cuda.png")
-    diff_png = os.path.join(out, "cuda_diff.png")
-    for backend, png in (("cpu", cpu_png), ("cuda", cuda_png)):
-        if run([args.facet, "render", scene, "-o", png, "--backend", backend] + flags,
-               os.path.join(out, backend + ".log")):
-            print(f"{name}: FAIL: facet --backend {backend} failed")
+def compare_renders(name, out, scene, flags, first, second):
+    """Renders `scene` twice, with first and second = (label, the command before "render", its
+    own flags, its environment, how it spells a path), and checks that the second picture
+    matches the first at PSNR >= PEER_MIN_PSNR."""
+    pngs = []
+    for label, command, own_flags, env, spelt in (first, second):
+        png = os.path.join(out, label + ".png")
+        if os.path.exists(png):
+            os.remove(png)
+        if run(command + ["render", spelt(scene), "-o", spelt(png)] + flags + own_flags,
+               os.path.join(out, label + ".log"), env) or not os.path.exists(png):
+            print(f"{name}: FAIL: {label} failed")
             return 1
-    expected, actual = compare.read_png(cpu_png), compare.read_png(cuda_png)
+        pngs.append(png)
+    expected, actual = compare.read_png(pngs[0]), compare.read_png(pngs[1])
     result, diff_rows = compare.compare(expected, actual, 5)
+    diff_png = os.path.join(out, second[0] + "_diff.png")
     compare.write_png(diff_png, expected[0], expected[1], diff_rows)
     psnr = math.inf if result["psnr_db"] == "inf" else result["psnr_db"]
-    result.update({"name": name, "pass": psnr >= CUDA_MIN_PSNR})
+    result.update({"name": name, "pass": psnr >= PEER_MIN_PSNR})
     print(json.dumps(result))
-    if psnr < CUDA_MIN_PSNR:
-        print(f"{name}: FAIL (PSNR >= {CUDA_MIN_PSNR} dB against the CPU backend)\n"
-              f"  cpu: {cpu_png}\n  cuda: {cuda_png}\n  diff: {diff_png}")
+    if psnr < PEER_MIN_PSNR:
+        print(f"{name}: FAIL (PSNR >= {PEER_MIN_PSNR} dB against {first[0]})\n"
+              f"  {first[0]}: {pngs[0]}\n  {second[0]}: {pngs[1]}\n  diff: {diff_png}")
         return 1
-    print(f"{name}: pass (PSNR >= {CUDA_MIN_PSNR} dB against the CPU backend)")
+    print(f"{name}: pass (PSNR >= {PEER_MIN_PSNR} dB against {first[0]})")
     return 0
+
+
+def run_cuda_test(entry, args, scene, flags, out):
+    return compare_renders("cuda." + entry["name"], out, scene, flags,
+                           ("cpu", [args.facet], ["--backend", "cpu"], None, str),
+                           ("cuda", [args.facet], ["--backend", "cuda"], None, str))
+
+
+def windows_path(path):
+    """The path as a Windows program under Wine names it: Wine maps drive Z: to /, and a path
+    that starts with '/' would be read as a Windows-style option. A built-in scene ("demo")
+    is no path."""
+    if not os.path.isabs(path) and not os.path.exists(path) and os.sep not in path:
+        return path
+    return "Z:" + os.path.abspath(path).replace("/", "\\")
+
+
+def run_wine_test(entry, args, scene, flags, out):
+    linux = dict(os.environ, FACET_SIMD="SSE4")
+    windows = dict(args.wine_env, FACET_SIMD="SSE4")
+    return compare_renders("wine." + entry["name"], out, scene, flags,
+                           ("linux", [args.facet], [], linux, str),
+                           ("windows", ["wine", args.wine], [], windows, windows_path))
 
 
 def run_test(entry, args):
@@ -254,6 +287,8 @@ def run_test(entry, args):
     flags = render_flags(entry, args.full_size or os.environ.get("FACET_GOLDEN_FULL") == "1")
     if args.cuda:
         return run_cuda_test(entry, args, scene, flags, out)
+    if args.wine:
+        return run_wine_test(entry, args, scene, flags, out)
     reference_png = os.path.join(out, "reference.png")
     facet_png = os.path.join(out, "facet.png")
     diff_png = os.path.join(out, "diff.png")
@@ -316,12 +351,57 @@ def main():
                              "they give")
     parser.add_argument("--cuda", action="store_true",
                         help="compare --backend cuda with --backend cpu instead (needs a GPU)")
+    parser.add_argument("--wine", metavar="FACET_EXE",
+                        help="compare the Windows build's facet.exe under Wine with --facet "
+                             "instead (both on SSE4)")
     which = parser.add_mutually_exclusive_group(required=True)
     which.add_argument("--name", help="the test to run")
     which.add_argument("--all", action="store_true", help="every test, one after another")
     args = parser.parse_args()
     with open(args.list) as f:
         entries = json.load(f)["tests"]
+    if args.wine:
+        if not os.path.exists(args.wine):
+            print(f"missing: {args.wine} (scripts/build-windows.sh builds it)")
+            return 1 if os.environ.get("FACET_REQUIRE_WINDOW_TESTS") == "1" else SKIP
+        with wine_prefix(args.out) as env:
+            args.wine_env = env
+            for command, side_env in (([args.facet], os.environ), (["wine", args.wine], env)):
+                version = subprocess.run(command + ["--version"], capture_output=True, text=True,
+                                         env=dict(side_env, FACET_SIMD="SSE4"), timeout=120)
+                if "SIMD: SSE4 in use" not in version.stdout:
+                    print(f"FAIL: {' '.join(command)} with FACET_SIMD=SSE4 does not run SSE4:\n"
+                          f"{version.stdout}{version.stderr}")
+                    return 1
+            return run_chosen(entries, args)
+    return run_chosen(entries, args)
+
+
+@contextlib.contextmanager
+def wine_prefix(out):
+    """Wine's environment, in a prefix of this run's own under OUT, booted once (its first start
+    tries to install Mono and Gecko and can hang offline: PITFALLS.md), and an X server of its
+    own, since facet.exe links the GDI viewer and Wine loads its display driver with it."""
+    sys.path.insert(0, os.path.join(HERE, "..", "viewer"))
+    import window_test as wt  # noqa: E402  (tests/viewer/window_test.py: Xvfb)
+    wt.need("Xvfb", "wine")
+    prefix = os.path.join(out, "wineprefix")
+    os.makedirs(out, exist_ok=True)
+    with wt.Xvfb() as xvfb:
+        env = dict(xvfb.env, WINEPREFIX=prefix, WINEDLLOVERRIDES="mscoree,mshtml=",
+                   WINEDEBUG="-all")
+        if not os.path.exists(os.path.join(prefix, "system.reg")):
+            boot = subprocess.run(["wineboot", "-i"], env=env, capture_output=True, timeout=300)
+            if boot.returncode != 0:
+                wt.fail(f"wineboot -i: {boot.stderr.decode(errors='replace')[-2000:]}")
+            subprocess.run(["wineserver", "-w"], env=env, timeout=120)
+        try:
+            yield env
+        finally:
+            subprocess.run(["wineserver", "-k"], env=env, timeout=60)
+
+
+def run_chosen(entries, args):
     if args.all:
         codes = [run_test(entry, args) for entry in entries]
         if args.derive:
