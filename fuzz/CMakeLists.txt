@@ -6,7 +6,7 @@ target_include_directories(facet_fuzz_entries PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(facet_fuzz_entries PUBLIC facet_pipeline)
 
 if(FACET_FUZZ)
-  set(fuzz_targets obj ply stl mtl tga png stb scene pipeline)
+  set(fuzz_targets obj ply stl mtl tga png stb scene sandbox pipeline)
   foreach(target ${fuzz_targets})
     add_executable(fuzz_${target} libfuzzer_main.cpp)
     target_compile_definitions(fuzz_${target} PRIVATE FACET_FUZZ_ENTRY=${target})

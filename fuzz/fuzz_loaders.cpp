@@ -2,6 +2,8 @@
 // JPEG/BMP decoders, and the scene JSON. The text ones parse from memory (no file per input) with
 // the fixture folder as the file's home, so mtllib, map_* and mesh paths resolve to the fixture's
 // small files.
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <string_view>
 
@@ -112,6 +114,31 @@ int scene(const uint8_t* data, size_t size) {
     options.strict = strict_for(size);
     const std::string text(reinterpret_cast<const char*>(data), size);
     load_scene_text(text, in_fixture("fuzz.json"), options);
+  });
+}
+
+// The input is a path, read with the fixture's box/ as the sandbox, as a file in box/ names
+// another (relative to box/ unless absolute); a leading '@' stands for box/'s absolute path, a
+// leading '#' for the fixture's (so that absolute paths in and around the box are reachable).
+// Whatever the path — "..", links in and out, loops, NULs — what is read must be inside: the file
+// outside holds kOutside, and reading it is a sandbox escape, reported as a crash.
+int sandbox(const uint8_t* data, size_t size) {
+  std::string path(reinterpret_cast<const char*>(data), size);
+  if (!path.empty() && path[0] == '@')
+    path.replace(0, 1, sandbox_box_dir());
+  else if (!path.empty() && path[0] == '#')
+    path.replace(0, 1, fixture_dir());
+  else if (path.empty() || path[0] != '/')
+    path = path_beside(sandbox_box_dir(), path);
+  Limits limits = fuzz_limits();
+  limits.sandbox = sandbox_box_dir();
+  return guarded([&] {
+    const std::string text = read_text_file(path, limits);
+    if (text == kOutside) {
+      std::fprintf(stderr, "sandbox escape: '%s' read the file outside %s\n", path.c_str(),
+                   limits.sandbox.c_str());
+      std::abort();
+    }
   });
 }
 

@@ -48,6 +48,7 @@ class Fixture {
     png.channels = 2;
     png.pixels = {0, 255, 128, 0, 255, 128, 64, 255};
     write_png((dir_ / "t.png").string(), png);
+    make_sandbox_tree(ec);
     path_ = dir_.string();
   }
   ~Fixture() {
@@ -57,6 +58,28 @@ class Fixture {
   const char* path() const { return path_.c_str(); }
 
  private:
+  // box/ is the sandbox target's folder; outside/ holds the file no path may reach from it. The
+  // links are every kind a sandbox must handle: relative and absolute, pointing inside (followed)
+  // and outside (refused), a loop, and one that climbs out from a subfolder. The file outside
+  // has the same name as the ones inside, so that any escape reads it.
+  void make_sandbox_tree(std::error_code& ec) {
+    const fs::path box = dir_ / "box", outside = dir_ / "outside";
+    fs::create_directories(box / "sub", ec);
+    fs::create_directories(outside, ec);
+    write_text(box / "in.txt", "inside");
+    write_text(box / "sub" / "in.txt", "inside");
+    write_text(outside / "in.txt", kOutside);
+    fs::create_directory_symlink("sub", box / "link_in", ec);
+    fs::create_directory_symlink(box / "sub", box / "link_abs_in", ec);
+    fs::create_directory_symlink("../outside", box / "link_out", ec);
+    fs::create_directory_symlink(outside, box / "link_abs_out", ec);
+    fs::create_directory_symlink("..", box / "sub" / "up", ec);
+    fs::create_directory_symlink("../../outside", box / "sub" / "escape", ec);
+    fs::create_symlink("../outside/in.txt", box / "file_out", ec);
+    fs::create_symlink("in.txt", box / "file_in", ec);
+    fs::create_symlink("loop", box / "loop", ec);
+  }
+
   fs::path dir_;
   std::string path_;
 };
@@ -66,6 +89,12 @@ class Fixture {
 const char* fixture_dir() {
   static const Fixture fixture;
   return fixture.path();
+}
+
+const char* const kOutside = "outside the sandbox";
+
+std::string sandbox_box_dir() {
+  return std::string(fixture_dir()) + "/box";
 }
 
 Limits fuzz_limits() {

@@ -21,15 +21,16 @@ int tga(const uint8_t* data, size_t size);       // decode_tga
 int png(const uint8_t* data, size_t size);       // decode_png (libspng)
 int stb(const uint8_t* data, size_t size);       // decode_stb: JPEG and BMP
 int scene(const uint8_t* data, size_t size);     // scene JSON: parse_json + load_scene_text
+int sandbox(const uint8_t* data, size_t size);   // a path read under --sandbox: never escapes
 int pipeline(const uint8_t* data, size_t size);  // a SceneData built from the bytes, rendered
 
 struct Target {
   const char* name;  // the folder name under fuzz/corpus/ and fuzz/regressions/
   int (*run)(const uint8_t* data, size_t size);
 };
-inline constexpr Target kTargets[] = {{"obj", obj}, {"ply", ply},     {"stl", stl},
-                                      {"mtl", mtl}, {"tga", tga},     {"png", png},
-                                      {"stb", stb}, {"scene", scene}, {"pipeline", pipeline}};
+inline constexpr Target kTargets[] = {
+    {"obj", obj}, {"ply", ply}, {"stl", stl},     {"mtl", mtl},         {"tga", tga},
+    {"png", png}, {"stb", stb}, {"scene", scene}, {"sandbox", sandbox}, {"pipeline", pipeline}};
 
 // Limits small enough that no input can make a target allocate more than a few tens of MiB or run
 // for more than a few milliseconds, and a sandbox (the fixture folder) that keeps every read
@@ -39,5 +40,9 @@ Limits fuzz_limits();
 // A private folder (made once per process, removed at exit) holding a.obj, a.mtl, t.tga and
 // t.png, for the inputs that name files: OBJ mtllib, MTL maps, scene meshes and textures.
 const char* fixture_dir();
+// The fixture's box/ (the sandbox target's folder) and the text of the only file outside it
+// that box/'s links lead to.
+std::string sandbox_box_dir();
+extern const char* const kOutside;
 
 }  // namespace facet::fuzz
