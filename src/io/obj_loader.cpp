@@ -323,15 +323,21 @@ class MtlParser {
     if (iequals(key, "newmtl")) {
       const std::string_view name = rest_of_line(rest);
       if (name.empty()) throw InputError(path_, line_, "newmtl without a name");
-      // One warning however many names come again (with their count), not one each.
-      if (!names_.emplace(std::string(name), materials_.size()).second)
+      d_given_ = false;
+      // One warning however many names come again (with their count), not one each. A name
+      // defined again is read (its errors are errors) into a scratch material, not kept: no
+      // triangle can use it, and millions of repeats cost no memory.
+      if (!names_.emplace(std::string(name), materials_.size()).second) {
         repeated_.add("defined again", line_, [&] {
           return fmt::format("material '{}' defined again; the first one is used", name);
         });
+        current_ = kRepeated;
+        repeated_material_ = ObjMaterial{};
+        return;
+      }
       current_ = materials_.size();
       materials_.emplace_back();
       materials_.back().name = std::string(name);
-      d_given_ = false;
       return;
     }
     if (is_ignored_mtl_statement(key)) return;
@@ -349,7 +355,7 @@ class MtlParser {
                     [&] { return fmt::format("'{}' before any newmtl ignored", key); });
       return;
     }
-    ObjMaterial& m = materials_[current_];
+    ObjMaterial& m = current_ == kRepeated ? repeated_material_ : materials_[current_];
     if (iequals(key, "Kd")) {
       color(rest, m.kd);
     } else if (iequals(key, "Ks")) {
@@ -494,7 +500,9 @@ class MtlParser {
   std::vector<ObjMaterial>& materials_;  // shared by all the OBJ's libraries
   MaterialNames& names_;                 // and the first of each name among them
   static constexpr size_t kNoMaterial = ~size_t(0);
-  size_t current_ = kNoMaterial;  // this library's newmtl being filled
+  static constexpr size_t kRepeated = kNoMaterial - 1;  // filling repeated_material_
+  size_t current_ = kNoMaterial;                        // this library's newmtl being filled
+  ObjMaterial repeated_material_;
   int line_ = 0;
   bool d_given_ = false;
 };

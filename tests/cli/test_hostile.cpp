@@ -662,24 +662,42 @@ namespace {
 
 // Issue 21, item 2: under a 2 GiB address space and the default limits, which facet lowers to
 // the memory the process may use (Limits::for_this_process), the bombs are refused from their
-// headers: a 12000×12000 PNG of zeros (about 0.4 MB), the same size declared by a 17-byte JPEG
-// and by a 4.5 MB RLE TGA, and an OBJ of a million faces on one triangle. Each exits 2 with one
-// line naming its file in under 2 s of processor time: no bad_alloc, no exit 1, no kill.
+// headers: a 12000×12000 PNG of zeros (about 0.4 MB), the same size declared by a 17-byte
+// baseline or progressive JPEG and by a 4.5 MB RLE TGA, and the 63 MB OBJ of 7.9M faces on one
+// triangle (from its prescan). Each exits 2 with one line naming its file; the MTL defining one
+// name 2M times, alone and named by 200k mtllib lines, renders with one warning line. All in
+// under 2 s of processor time: no bad_alloc, no exit 1, no kill.
 TEST(Hostile, BombsUnderTwoGiBAreRefusedBeforeTheirAllocation) {
   const fs::path io = facet::test::scratch_dir("bombs.io");
   std::string rle;  // 12000² pixels as RLE packets of 128 grey-ish pixels
   for (uint64_t p = 0; p < 12000ull * 12000 / 128; ++p) rle += std::string("\xFF\x10\x20\x30", 4);
-  std::string faces = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
-  for (int i = 0; i < 1000000; ++i) faces += "f 1 2 3\n";
+  const std::string triangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n";
+  std::string faces = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";  // the issue's 63 MB, just under 8M
+  for (int i = 0; i < 7900000; ++i) faces += "f 1 2 3\n";
+  std::string names;  // one name defined 2M times: 1.08 GB and 2M warnings once
+  for (int i = 0; i < 2000000; ++i) names += "newmtl a\nKd 1 0 0\n";
+  std::string libraries;  // one library named 200k times: read 200k times once
+  for (int i = 0; i < 200000; ++i) libraries += "mtllib names.mtl\n";
+  const std::string sof("\x00\x0B\x08\x2E\xE0\x2E\xE0\x01\x01\x11\x00\xFF\xD9", 13);
+  // Each is refused with exit 2 and one error line, or renders with exit 0 and one warning
+  // line; `first` is how that line starts.
   const struct {
-    std::string name, bytes, error;
+    std::string name, bytes;
+    int exit_code;
+    std::string first;
   } cases[] = {
-      {"zeros.png", zero_png(12000, 12000, 8, 2, 36000), "zeros.png: image is 12000x12000"},
-      {"big.jpg",
-       std::string("\xFF\xD8\xFF\xC0\x00\x0B\x08\x2E\xE0\x2E\xE0\x01\x01\x11\x00\xFF\xD9", 17),
-       "big.jpg: image is 12000x12000"},
-      {"big.tga", tga(10, 12000, 12000, 24, rle), "big.tga: image is 12000x12000"},
-      {"faces.obj", faces, "faces.obj:"},
+      {"zeros.png", zero_png(12000, 12000, 8, 2, 36000), 2,
+       "error: zeros.png: image is 12000x12000"},
+      {"big.jpg", std::string("\xFF\xD8\xFF\xC0", 4) + sof, 2,
+       "error: big.jpg: image is 12000x12000"},
+      {"progressive.jpg", std::string("\xFF\xD8\xFF\xC2", 4) + sof, 2,
+       "error: progressive.jpg: image is 12000x12000"},
+      {"big.tga", tga(10, 12000, 12000, 24, rle), 2, "error: big.tga: image is 12000x12000"},
+      {"faces.obj", faces, 2, "error: faces.obj:"},
+      {"names.obj", "mtllib names.mtl\n" + triangle, 0,
+       "warning: names.mtl:3: material 'a' defined again; the first one is used (1999999 times"},
+      {"libraries.obj", libraries + triangle, 0,
+       "warning: names.mtl:3: material 'a' defined again; the first one is used (1999999 times"},
   };
   // A sanitizer reserves terabytes of address space, so no RLIMIT_AS can apply there: it is
   // given the limits a 2 GiB process derives instead (a quarter each for textures and for
@@ -692,21 +710,23 @@ TEST(Hostile, BombsUnderTwoGiBAreRefusedBeforeTheirAllocation) {
     SCOPED_TRACE(c.name);
     const fs::path dir = facet::test::scratch_dir("bombs." + c.name);
     write_file(dir / c.name, c.bytes);
+    if (c.exit_code == 0) write_file(dir / "names.mtl", names);
     std::vector<std::string> args = {"render", c.name, "-o", "out.png", "--size", "64x48"};
     if (facet::test::kSanitizerBuild) args.insert(args.end(), derived.begin(), derived.end());
-    if (c.name != "faces.obj") {
+    if (c.name.find(".obj") == std::string::npos) {
       write_file(dir / "scene.json", textured(c.name));
       args[1] = "scene.json";
     }
     const facet::test::RunResult r =
         facet::test::run_facet(args, dir.string(), io.string(), two_gib);
-    EXPECT_EQ(r.exit_code, 2) << r.err;
-    EXPECT_EQ(r.err.rfind("error: " + c.error, 0), 0u) << r.err;
+    EXPECT_EQ(r.exit_code, c.exit_code) << r.err;
+    EXPECT_EQ(r.err.rfind(c.first, 0), 0u) << r.err;
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
     EXPECT_LT(r.cpu_s, facet::test::kSanitizerBuild ? 20.0 : 2.0);
-    EXPECT_FALSE(fs::exists(dir / "out.png"));
-    std::printf("  %s (%zu bytes): exit %d in %.3f s of CPU, peak %ld MB: %s", c.name.c_str(),
-                c.bytes.size(), r.exit_code, r.cpu_s, r.max_rss_kb / 1024, r.err.c_str());
+    EXPECT_EQ(fs::exists(dir / "out.png"), c.exit_code == 0);
+    // (No peak memory: a forked child's maxrss starts at this test's own, with its inputs.)
+    std::printf("  %s (%zu bytes): exit %d in %.3f s of CPU: %s", c.name.c_str(), c.bytes.size(),
+                r.exit_code, r.cpu_s, r.err.c_str());
   }
 }
 

@@ -188,10 +188,10 @@ TEST(ObjLoader, SeveralLibrariesAndNamesWithSpaces) {
                      "usemtl shared\nf 1 2 3\nusemtl only one\nf 1 2 3\nusemtl spaced\nf 1 2 3\n");
   Diagnostics diagnostics;
   const MeshFile m = load(path, diagnostics);
-  ASSERT_EQ(m.materials.size(), 4u);
+  ASSERT_EQ(m.materials.size(), 3u);  // two.mtl's "shared" is read but not kept
   EXPECT_EQ(m.materials[1].name, "only one");
-  EXPECT_EQ(m.materials[3].name, "spaced");
-  EXPECT_EQ(m.triangle_material, (std::vector<int>{0, 1, 3}));  // the first "shared" wins
+  EXPECT_EQ(m.materials[2].name, "spaced");
+  EXPECT_EQ(m.triangle_material, (std::vector<int>{0, 1, 2}));  // the first "shared" wins
   EXPECT_EQ(m.materials[0].kd, glm::vec3(1, 0, 0));
   EXPECT_EQ(m.materials[1].ks, glm::vec3(0.0f));  // two.mtl's early Ks belongs to no material
   const auto& w = diagnostics.warnings();
@@ -731,6 +731,7 @@ TEST(LoaderScaling, NewmtlRedefinitionsWarnOnceWithTheirCount) {
                        "(100000 times in this file)"))
       << diagnostics.warnings()[0];
   EXPECT_EQ(names.at("m99999"), 99999u);  // the first definition
+  EXPECT_EQ(materials.size(), 100000u);   // the second is not kept
   if (!test::kSanitizerBuild) {
     EXPECT_LT(seconds, 2.0) << "200k newmtl lines";
   }
