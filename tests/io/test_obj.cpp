@@ -701,9 +701,7 @@ TEST(LoaderScaling, HundredThousandUsemtlNamesLoadInUnderTwoSeconds) {
       << diagnostics.warnings()[0];
   EXPECT_EQ(diagnostics.warnings().back(),
             path + ": 99000 more warnings not shown (the first 1000 are)");
-  if (!test::kSanitizerBuild) {
-    EXPECT_LT(seconds, 2.0) << "100k usemtl names";
-  }
+  test::expect_under_two_seconds(seconds, "100k usemtl names");
 }
 
 TEST(LoaderScaling, NewmtlRedefinitionsWarnOnceWithTheirCount) {
@@ -732,9 +730,7 @@ TEST(LoaderScaling, NewmtlRedefinitionsWarnOnceWithTheirCount) {
       << diagnostics.warnings()[0];
   EXPECT_EQ(names.at("m99999"), 99999u);  // the first definition
   EXPECT_EQ(materials.size(), 100000u);   // the second is not kept
-  if (!test::kSanitizerBuild) {
-    EXPECT_LT(seconds, 2.0) << "200k newmtl lines";
-  }
+  test::expect_under_two_seconds(seconds, "200k newmtl lines");
 }
 
 // 200k mtllib lines naming one library read it once: a second reading would define its
@@ -755,9 +751,7 @@ TEST(LoaderScaling, EachMaterialLibraryIsReadOnce) {
   EXPECT_TRUE(diagnostics.warnings().empty()) << diagnostics.warnings()[0];
   ASSERT_EQ(model.materials.size(), 1u);
   EXPECT_EQ(model.triangle_material[0], 0);
-  if (!test::kSanitizerBuild) {
-    EXPECT_LT(seconds, 2.0) << "200k mtllib lines";
-  }
+  test::expect_under_two_seconds(seconds, "200k mtllib lines");
 }
 
 }  // namespace

@@ -245,9 +245,7 @@ TEST(LoaderScaling, HalfAMillionJsonKeysParseInUnderTwoSeconds) {
   const double seconds =
       test::cpu_seconds([&] { members = parse_json(text, "s.json").members.size(); });
   EXPECT_EQ(members, 500000u);
-  if (!test::kSanitizerBuild) {
-    EXPECT_LT(seconds, 2.0) << "500k JSON keys";
-  }
+  test::expect_under_two_seconds(seconds, "500k JSON keys");
   // A duplicate among many keys is still found, on its line.
   text.back() = ',';
   text += "\n\"k7\":1}";
@@ -267,9 +265,7 @@ TEST(LoaderScaling, TwoHundredThousandObjectsLoadInUnderTwoSeconds) {
   const double seconds = test::cpu_seconds(
       [&] { objects = load_scene_text(text, "s.json", LoadOptions{})->objects.size(); });
   EXPECT_EQ(objects, 200000u);
-  if (!test::kSanitizerBuild) {
-    EXPECT_LT(seconds, 2.0) << "200k objects";
-  }
+  test::expect_under_two_seconds(seconds, "200k objects");
 }
 
 }  // namespace

@@ -87,4 +87,13 @@ inline void expect_linear(const Scaling& scaling, const char* what) {
               scaling.small_seconds, scaling.large_seconds, scaling.ratio());
 }
 
+// The absolute bounds (100k usemtl names, 200k objects, 500k JSON keys: each under 2 s
+// of CPU), checked in release builds only: a sanitizer's allocator is what it would time.
+inline void expect_under_two_seconds(double seconds, const char* what) {
+  if (!kSanitizerBuild) {
+    EXPECT_LT(seconds, 2.0) << what;
+  }
+  std::printf("[ cpu time ] %s: %.3f s\n", what, seconds);
+}
+
 }  // namespace facet::test
