@@ -1,7 +1,7 @@
 #include "scene/mesh_builder.h"
 
 #include <glm/geometric.hpp>
-#include <unordered_map>
+#include <vector>
 
 namespace facet {
 namespace {
@@ -18,42 +18,72 @@ glm::vec3 safe_normalize(glm::vec3 v) {
   return length > 0.0f ? v / length : glm::vec3(0.0f, 1.0f, 0.0f);
 }
 
-// Deduplicates vertices by (position, uv, normal) key; a key's normal slot of -1 - t marks a
-// per-triangle flat normal, so flat corners of different faces never merge.
+// Deduplicates vertices by their (position, uv, normal) indices in the file. A corner with a
+// per-triangle flat normal can merge with no other triangle's, so it is appended without a
+// lookup; the rest go through an open-addressed table of (key, vertex) slots, at most half
+// full, which costs one cache miss a corner where a node-based map cost several and an
+// allocation (it was 44% of `facet info` on the bunny).
 class VertexWelder {
  public:
   // A file's colours are per position, so the position key picks the colour too.
-  VertexWelder(MeshGeometry& mesh, const std::vector<glm::vec3>& colors)
-      : mesh_(mesh), colors_(colors) {}
-  uint32_t add(int64_t position_key, int64_t uv_key, int64_t normal_key, glm::vec3 position,
-               glm::vec2 uv, glm::vec3 normal) {
-    Key key{position_key, uv_key, normal_key};
-    auto [it, inserted] = index_.try_emplace(key, uint32_t(mesh_.positions.size()));
-    if (inserted) {
-      mesh_.positions.push_back(position);
-      mesh_.uvs.push_back(uv);
-      mesh_.normals.push_back(normal);
-      if (!colors_.empty()) mesh_.colors.push_back(colors_[size_t(position_key)]);
+  // `expected_vertices` sizes the table once for the usual case (about one vertex a position).
+  VertexWelder(MeshGeometry& mesh, const std::vector<glm::vec3>& colors, size_t expected_vertices)
+      : mesh_(mesh), colors_(colors) {
+    size_t size = 64;
+    while (size < 2 * expected_vertices) size *= 2;
+    slots_.resize(size);
+  }
+  uint32_t add(int position_key, int uv_key, int normal_key, glm::vec3 position, glm::vec2 uv,
+               glm::vec3 normal) {
+    const Key key{position_key, uv_key, normal_key};
+    for (size_t at = hash(key) & (slots_.size() - 1);; at = (at + 1) & (slots_.size() - 1)) {
+      Slot& slot = slots_[at];
+      if (slot.vertex_plus_one == 0) {
+        slot = {key, append(position_key, position, uv, normal) + 1};
+        if (2 * ++used_ > slots_.size()) grow();
+        return uint32_t(mesh_.positions.size() - 1);
+      }
+      if (slot.key == key) return slot.vertex_plus_one - 1;
     }
-    return it->second;
+  }
+  uint32_t append(int position_key, glm::vec3 position, glm::vec2 uv, glm::vec3 normal) {
+    mesh_.positions.push_back(position);
+    mesh_.uvs.push_back(uv);
+    mesh_.normals.push_back(normal);
+    if (!colors_.empty()) mesh_.colors.push_back(colors_[size_t(position_key)]);
+    return uint32_t(mesh_.positions.size() - 1);
   }
 
  private:
   struct Key {
-    int64_t p, t, n;
+    int p, t, n;
     bool operator==(const Key&) const = default;
   };
-  struct KeyHash {
-    size_t operator()(const Key& k) const {
-      uint64_t h = uint64_t(k.p) * 0x9E3779B97F4A7C15ull;
-      h ^= uint64_t(k.t) + 0x7F4A7C159E3779B9ull + (h << 6) + (h >> 2);
-      h ^= uint64_t(k.n) + 0x94D049BB133111EBull + (h << 6) + (h >> 2);
-      return size_t(h);
-    }
+  struct Slot {
+    Key key{};
+    uint32_t vertex_plus_one = 0;  // 0: empty
   };
+  static size_t hash(const Key& k) {
+    uint64_t h = uint64_t(uint32_t(k.p)) * 0x9E3779B97F4A7C15ull;
+    h ^= uint64_t(uint32_t(k.t)) + 0x7F4A7C159E3779B9ull + (h << 6) + (h >> 2);
+    h ^= uint64_t(uint32_t(k.n)) + 0x94D049BB133111EBull + (h << 6) + (h >> 2);
+    return size_t(h ^ (h >> 29));
+  }
+  void grow() {
+    std::vector<Slot> old = std::move(slots_);
+    slots_.assign(old.size() * 2, Slot{});
+    for (const Slot& slot : old) {
+      if (slot.vertex_plus_one == 0) continue;
+      size_t at = hash(slot.key) & (slots_.size() - 1);
+      while (slots_[at].vertex_plus_one != 0) at = (at + 1) & (slots_.size() - 1);
+      slots_[at] = slot;
+    }
+  }
+
   MeshGeometry& mesh_;
   const std::vector<glm::vec3>& colors_;
-  std::unordered_map<Key, uint32_t, KeyHash> index_;
+  std::vector<Slot> slots_;  // a power of two long
+  size_t used_ = 0;
 };
 
 }  // namespace
@@ -114,7 +144,10 @@ MeshGeometry build_mesh(const MeshFile& model, NormalsMode mode) {
     for (glm::vec3& n : smooth) n = safe_normalize(n);
   }
 
-  VertexWelder welder(mesh, model.colors);
+  VertexWelder welder(mesh, model.colors, mode == NormalsMode::kFlat ? 0 : model.positions.size());
+  mesh.positions.reserve(model.positions.size());
+  mesh.uvs.reserve(model.positions.size());
+  mesh.normals.reserve(model.positions.size());
   for (size_t t = 0; t < triangles; ++t) {
     const MeshCorner* c = &model.corners[t * 3];
     bool file_normals =
@@ -122,20 +155,15 @@ MeshGeometry build_mesh(const MeshFile& model, NormalsMode mode) {
     glm::vec3 flat = safe_normalize(face_cross(model, t));
     for (int k = 0; k < 3; ++k) {
       glm::vec2 uv = c[k].uv >= 0 ? model.uvs[c[k].uv] : glm::vec2(0.0f);
-      glm::vec3 normal;
-      int64_t normal_key;
-      if (mode == NormalsMode::kSmooth) {
-        normal = smooth[c[k].position];
-        normal_key = 0;
-      } else if (file_normals) {
-        normal = safe_normalize(model.normals[c[k].normal]);
-        normal_key = c[k].normal;
-      } else {
-        normal = flat;
-        normal_key = -1 - int64_t(t);
-      }
-      mesh.indices.push_back(welder.add(c[k].position, c[k].uv, normal_key,
-                                        model.positions[c[k].position], uv, normal));
+      const glm::vec3 position = model.positions[c[k].position];
+      if (mode == NormalsMode::kSmooth)
+        mesh.indices.push_back(
+            welder.add(c[k].position, c[k].uv, 0, position, uv, smooth[c[k].position]));
+      else if (file_normals)
+        mesh.indices.push_back(welder.add(c[k].position, c[k].uv, c[k].normal, position, uv,
+                                          safe_normalize(model.normals[c[k].normal])));
+      else
+        mesh.indices.push_back(welder.append(c[k].position, position, uv, flat));
     }
     int material = model.triangle_material.empty() ? -1 : model.triangle_material[t];
     // Slot 0 is the default material; MTL material m is slot m + 1.
