@@ -310,7 +310,7 @@ void check_outputs_are_not_inputs(const std::vector<std::string>& outputs,
 }
 
 int run_render(const RenderFlags& f, const std::string& output, const std::string& depth,
-               const std::string& linear, bool stats) {
+               const std::string& linear, int png_level, bool stats) {
   // Check every output's type before any work, so a bad name writes nothing.
   facet::check_output_path(output, {".png"});
   if (!depth.empty()) facet::check_output_path(depth, {".npy", ".pfm"});
@@ -327,7 +327,7 @@ int run_render(const RenderFlags& f, const std::string& output, const std::strin
   report_frame_warnings(frame_stats, f.strict);
   // All or nothing: every file written beside its target first, then all renamed into place.
   facet::OutputFiles files;
-  files.add_png_rgba(output, frame.width, frame.height, frame.rgba8.data());
+  files.add_png_rgba(output, frame.width, frame.height, frame.rgba8.data(), png_level);
   if (!depth.empty()) files.add_float_file(depth, frame.width, frame.height, 1, frame.depth.data());
   if (!linear.empty())
     files.add_float_file(linear, frame.width, frame.height, 3, frame.linear.data());
@@ -436,12 +436,26 @@ int main(int argc, char** argv) {
   RenderFlags render_flags, bench_flags, info_flags, view_flags;
   std::string output, depth, linear;
   bool stats = false;
+  int png_level = facet::kDefaultPngLevel;
   CLI::App* render = app.add_subcommand("render", "render INPUT to a PNG");
   add_render_flags(*render, render_flags);
   render->add_option("-o,--output", output, "output PNG")->required();
   render->add_option("--depth", depth, "also write window depth (.npy or .pfm)");
   render->add_option("--linear", linear, "also write linear RGB before exposure (.npy or .pfm)");
   render->add_flag("--stats", stats, "print per-stage times and counts as JSON on stdout");
+  render
+      ->add_option_function<std::string>(
+          "--png-level",
+          [&png_level](const std::string& text) {
+            const std::optional<int> value = parse_whole<int>(text);
+            if (!value || *value < 0 || *value > 9)
+              throw CLI::ValidationError(
+                  "--png-level", fmt::format("must be a whole number in 0..9, not \"{}\"", text));
+            png_level = *value;
+          },
+          "PNG compression: 0 (fastest, largest) to 9 (smallest, slowest)")
+      ->type_name("0..9")
+      ->default_str(std::to_string(png_level));
 
   ViewFlags view;
   CLI::App* view_app = app.add_subcommand("view", "open INPUT in an interactive window (F1: keys)");
@@ -502,7 +516,7 @@ int main(int argc, char** argv) {
           facet::simd_targets_compiled(), facet::cuda_status());
       return 0;
     }
-    if (render->parsed()) return run_render(render_flags, output, depth, linear, stats);
+    if (render->parsed()) return run_render(render_flags, output, depth, linear, png_level, stats);
     if (bench->parsed()) return run_bench(bench_flags, frames, warmup);
     if (view_app->parsed()) return run_view(view_flags, view);
     if (info->parsed()) return run_info(info_flags);

@@ -13,8 +13,15 @@ namespace facet {
 // Throws InputError unless `path` ends in one of `extensions` (lower case, with the dot).
 void check_output_path(const std::string& path, std::initializer_list<const char*> extensions);
 
+// PNG compression: zlib's level, 0 (stored) to 9 (smallest). Below 6 every row is SUB-filtered;
+// from 6 up the encoder tries each filter per row and keeps the smallest, as most PNG writers
+// do by default. Level 1 is the default: on a 1920×1080 render it encodes in about a fifth of
+// the time of level 6 for a file 17% larger (README, section Performance).
+inline constexpr int kDefaultPngLevel = 1;
+
 // rgba: width*height*4 bytes, rows top first. Throws std::runtime_error on I/O failure.
-void write_png_rgba(const std::string& path, int width, int height, const uint8_t* rgba);
+void write_png_rgba(const std::string& path, int width, int height, const uint8_t* rgba,
+                    int level = kDefaultPngLevel);
 
 // pixels: width*height*channels floats (channels 1 or 3), rows top first. `.npy` keeps that
 // order; `.pfm` stores rows bottom first, as the format defines.
@@ -33,7 +40,8 @@ class OutputFiles {
   OutputFiles& operator=(const OutputFiles&) = delete;
   ~OutputFiles();
 
-  void add_png_rgba(const std::string& path, int width, int height, const uint8_t* rgba);
+  void add_png_rgba(const std::string& path, int width, int height, const uint8_t* rgba,
+                    int level = kDefaultPngLevel);
   void add_float_file(const std::string& path, int width, int height, int channels,
                       const float* pixels);
   // Throws std::runtime_error naming the target whose rename failed (those before it are in

@@ -22,19 +22,21 @@ void check_output_path(const std::string& path, std::initializer_list<const char
 
 namespace {
 
-std::vector<uint8_t> png_rgba(const std::string& path, int width, int height, const uint8_t* rgba) {
+std::vector<uint8_t> png_rgba(const std::string& path, int width, int height, const uint8_t* rgba,
+                              int level) {
   Image8 image;
   image.width = width;
   image.height = height;
   image.channels = 4;
   image.pixels.assign(rgba, rgba + size_t(width) * height * 4);
-  return encode_png(path, image);
+  return encode_png(path, image, level);
 }
 
 }  // namespace
 
-void write_png_rgba(const std::string& path, int width, int height, const uint8_t* rgba) {
-  write_file_atomically(path, png_rgba(path, width, height, rgba));
+void write_png_rgba(const std::string& path, int width, int height, const uint8_t* rgba,
+                    int level) {
+  write_file_atomically(path, png_rgba(path, width, height, rgba, level));
 }
 
 void write_float_file(const std::string& path, int width, int height, int channels,
@@ -47,9 +49,9 @@ OutputFiles::~OutputFiles() {
   for (const auto& [temporary, target] : pending_) std::filesystem::remove(temporary, ec);
 }
 
-void OutputFiles::add_png_rgba(const std::string& path, int width, int height,
-                               const uint8_t* rgba) {
-  pending_.emplace_back(write_temporary(path, png_rgba(path, width, height, rgba)), path);
+void OutputFiles::add_png_rgba(const std::string& path, int width, int height, const uint8_t* rgba,
+                               int level) {
+  pending_.emplace_back(write_temporary(path, png_rgba(path, width, height, rgba, level)), path);
 }
 
 void OutputFiles::add_float_file(const std::string& path, int width, int height, int channels,

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/limits.h"
+#include "facet/image_file.h"
 
 namespace facet {
 
@@ -43,9 +44,11 @@ Image8 decode_stb(const uint8_t* data, size_t size, const std::string& name, con
 void check_image_size(const std::string& name, uint64_t width, uint64_t height, int channels,
                       const Limits& limits, uint64_t max_texels);
 
-// An 8-bit PNG (1..4 channels) encoded in memory (libspng; stb in the Windows build); `path`
-// names it in messages. Throws std::runtime_error when it cannot be encoded.
-std::vector<uint8_t> encode_png(const std::string& path, const Image8& image);
+// An 8-bit PNG (1..4 channels) encoded in memory (libspng; stb in the Windows build) at `level`
+// (facet/image_file.h); `path` names it in messages. Throws std::runtime_error when it cannot
+// be encoded.
+std::vector<uint8_t> encode_png(const std::string& path, const Image8& image,
+                                int level = kDefaultPngLevel);
 // encode_png through a temporary file and rename (write_file_atomically).
 void write_png(const std::string& path, const Image8& image);
 

@@ -188,7 +188,7 @@ Image8 decode_png(const uint8_t* data, size_t size, const std::string& name, con
   return image;
 }
 
-std::vector<uint8_t> encode_png(const std::string& path, const Image8& image) {
+std::vector<uint8_t> encode_png(const std::string& path, const Image8& image, int level) {
   if (image.channels < 1 || image.channels > 4 || image.width <= 0 || image.height <= 0 ||
       image.pixels.size() != size_t(image.width) * image.height * image.channels) {
     throw std::invalid_argument("encode_png: malformed image for " + path);
@@ -205,6 +205,11 @@ std::vector<uint8_t> encode_png(const std::string& path, const Image8& image) {
   ihdr.color_type = kColourTypes[image.channels - 1];
 
   int err = spng_set_option(ctx.get(), SPNG_ENCODE_TO_BUFFER, 1);
+  if (!err) err = spng_set_option(ctx.get(), SPNG_IMG_COMPRESSION_LEVEL, level);
+  // libspng's adaptive choice filters every row five ways; at the fast levels that costs more
+  // than the compression itself (a 1920×1080 render: 152 ms against 56 ms with SUB alone).
+  if (!err && level < 6)
+    err = spng_set_option(ctx.get(), SPNG_FILTER_CHOICE, SPNG_FILTER_CHOICE_SUB);
   if (!err) err = spng_set_ihdr(ctx.get(), &ihdr);
   if (!err) {
     err = spng_encode_image(ctx.get(), image.pixels.data(), image.pixels.size(), SPNG_FMT_PNG,

@@ -38,11 +38,15 @@ Image8 decode_png(const uint8_t* data, size_t size, const std::string& name, con
   return decode_stb(data, size, name, limits, max_texels);
 }
 
-std::vector<uint8_t> encode_png(const std::string& path, const Image8& image) {
+std::vector<uint8_t> encode_png(const std::string& path, const Image8& image, int level) {
   if (image.channels < 1 || image.channels > 4 || image.width <= 0 || image.height <= 0 ||
       image.pixels.size() != size_t(image.width) * image.height * image.channels) {
     throw std::invalid_argument("encode_png: malformed image for " + path);
   }
+  // stb's own deflate compresses at its quality 5 at the least; the filter rule is libspng's
+  // (facet/image_file.h). Both are stb globals: the CLI encodes on one thread.
+  stbi_write_png_compression_level = level;
+  stbi_write_force_png_filter = level < 6 ? 1 : -1;  // 1: SUB
   std::vector<uint8_t> png;
   if (!stbi_write_png_to_func(&append_bytes, &png, image.width, image.height, image.channels,
                               image.pixels.data(), image.width * image.channels)) {

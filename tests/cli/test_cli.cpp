@@ -23,6 +23,7 @@
 
 #include "cli/cli_process.h"
 #include "facet/facet.h"
+#include "io/image_io.h"
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;
@@ -511,6 +512,37 @@ TEST_F(CliTest, RendersAreByteIdentical) {
   EXPECT_TRUE(is_png(path("a.png")));
   EXPECT_TRUE(a_bytes == read_bytes(path("b.png"))) << "two runs gave different files";
   EXPECT_EQ(listing(), (std::set<std::string>{"a.png", "b.png"}));
+}
+
+// --png-level trades time for size only (issue 20): every level decodes to the default's
+// pixels, a higher level never gives a larger file here, and anything but 0..9 is refused.
+TEST_F(CliTest, PngLevelChangesTheFileNotThePicture) {
+  std::vector<std::string> names;
+  for (const char* level : {"0", "1", "6", "9"}) {
+    names.push_back(std::string("level") + level + ".png");
+    const RunResult r = run({"render", "demo", "-o", names.back(), "--png-level", level});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const RunResult plain = run({"render", "demo", "-o", "default.png"});
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_TRUE(read_bytes(path("default.png")) == read_bytes(path("level1.png")))
+      << "the default is level 1";
+  const facet::Image8 expected = facet::load_image(path("default.png"), facet::Limits{});
+  uintmax_t previous = UINTMAX_MAX;
+  for (const std::string& name : names) {
+    SCOPED_TRACE(name);
+    EXPECT_TRUE(facet::load_image(path(name), facet::Limits{}).pixels == expected.pixels);
+    const uintmax_t size = std::filesystem::file_size(path(name));
+    EXPECT_LE(size, previous);
+    previous = size;
+  }
+  EXPECT_GT(std::filesystem::file_size(path("level0.png")),
+            3 * std::filesystem::file_size(path("level1.png")));  // 0 stores, 1 compresses
+  for (const char* bad : {"10", "-1", "1e1", "x", ""}) {
+    SCOPED_TRACE(bad);
+    expect_input_error({"render", "demo", "-o", "bad.png", "--png-level", bad},
+                       "error: --png-level: must be a whole number in 0..9");
+  }
 }
 
 TEST_F(CliTest, ThreadCountDoesNotChangeTheImage) {
