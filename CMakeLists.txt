@@ -135,7 +135,7 @@ if(SDL2_FOUND OR WIN32)
   set(present_sources src/present/camera_controller.cpp src/present/text_overlay.cpp
                       src/present/viewer.cpp)
   if(SDL2_FOUND)
-    list(APPEND present_sources src/present/sdl_presenter.cpp)
+    list(APPEND present_sources src/present/sdl_module.cpp)
   endif()
   if(WIN32)
     list(APPEND present_sources src/present/gdi_presenter.cpp)
@@ -148,7 +148,17 @@ if(SDL2_FOUND OR WIN32)
   target_compile_definitions(facet_present PRIVATE FACET_HAVE_SDL2=$<BOOL:${SDL2_FOUND}>
                                                    FACET_HAVE_GDI=$<BOOL:${WIN32}>)
   if(SDL2_FOUND)
-    target_link_libraries(facet_present PRIVATE SDL2::SDL2)
+    # SDL2 lives in a module of its own beside the executable, opened by `facet view` alone
+    # (SPEC §10: rendering loads no window-system library).
+    add_library(facet_sdl MODULE src/present/sdl_presenter.cpp)
+    target_include_directories(facet_sdl PRIVATE ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
+    target_link_libraries(facet_sdl PRIVATE SDL2::SDL2)
+    set_target_properties(facet_sdl PROPERTIES CXX_VISIBILITY_PRESET hidden
+                                               LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+    target_compile_definitions(facet_present PRIVATE
+                               FACET_SDL_MODULE="$<TARGET_FILE_NAME:facet_sdl>")
+    target_link_libraries(facet_present PRIVATE ${CMAKE_DL_LIBS})
+    add_dependencies(facet_present facet_sdl)
   endif()
   if(WIN32)
     target_link_libraries(facet_present PRIVATE gdi32 user32)

@@ -58,8 +58,12 @@ class Presenter {
 
 // Back-ends, each defined only where CMake compiles it in (FACET_HAVE_SDL2, FACET_HAVE_GDI);
 // each opens a window with a client area of width×height and throws std::runtime_error when it
-// cannot.
+// cannot. make_sdl_presenter opens the SDL module beside the executable first (sdl_module.cpp).
 std::unique_ptr<Presenter> make_sdl_presenter(const std::string& title, int width, int height);
+// The SDL module's entry point, `facet_sdl_open`: a new presenter, or nullptr with the reason in
+// `error` (or *no_display set where SDL found only a driver that shows nothing).
+using SdlOpen = Presenter* (*)(const char* title, int width, int height, char* error,
+                               size_t error_size, int* no_display);
 // Throws InputError "no display: …" where SDL could open no window: on a desktop system no X11
 // or Wayland display is named and SDL_VIDEODRIVER chooses no driver. (SDL would otherwise fall
 // back to a driver that shows nothing, and the viewer would run unseen until killed.)

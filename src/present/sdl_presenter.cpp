@@ -1,9 +1,13 @@
 // The SDL2 back-end: a resizable window, SDL's software renderer and one streaming texture in
 // SDL_PIXELFORMAT_RGBA32 (SDL_PIXELFORMAT_ABGR8888 on a little-endian machine), whose bytes are
 // facet's R,G,B,A order, so a frame goes to the texture with one row copy and no conversion.
+// It is built as its own module (libfacet_sdl.so, opened by sdl_module.cpp when a window is
+// asked for), so that SDL2 and the ~45 window-system and audio libraries it needs are loaded by
+// `facet view` alone (SPEC §10); it uses nothing of facet's but the header-only Presenter.
 #include <SDL.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
@@ -40,13 +44,16 @@ bool map_scancode(SDL_Scancode code, Key& key) {
   return false;
 }
 
-constexpr const char* kNoDisplay = "no display: set DISPLAY (or use facet render)";
-
 // Drivers that open no window anyone sees; SDL reaches them when the real ones fail.
 bool shows_nothing(const char* driver) {
   const std::string name = driver ? driver : "";
   return name == "offscreen" || name == "dummy" || name == "evdev";
 }
+
+// SDL opened only a driver that shows nothing: facet_sdl_open reports it as no display.
+struct NoDisplay : std::runtime_error {
+  NoDisplay() : std::runtime_error("no display") {}
+};
 
 class SdlPresenter final : public Presenter {
  public:
@@ -55,13 +62,10 @@ class SdlPresenter final : public Presenter {
     SDL_SetHint(SDL_HINT_RENDER_DRIVER, "software");
     // A compositor-less X server (Xvfb) is all the tests have; never block on vsync there.
     SDL_SetHint(SDL_HINT_RENDER_VSYNC, "0");
-    if (SDL_Init(SDL_INIT_VIDEO) != 0) {
-      check_sdl_display();  // the likelier reason, said plainly
-      fail("SDL_Init");
-    }
+    if (SDL_Init(SDL_INIT_VIDEO) != 0) fail("SDL_Init");
     if (shows_nothing(SDL_GetCurrentVideoDriver()) && !std::getenv("SDL_VIDEODRIVER")) {
       SDL_Quit();
-      throw InputError(kNoDisplay);
+      throw NoDisplay();
     }
     window_ = SDL_CreateWindow(title.c_str(), SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, width,
                                height, SDL_WINDOW_RESIZABLE);
@@ -145,19 +149,17 @@ class SdlPresenter final : public Presenter {
 
 }  // namespace
 
-void check_sdl_display() {
-#if defined(__unix__) && !defined(__APPLE__)
-  const auto named = [](const char* variable) {
-    const char* value = std::getenv(variable);
-    return value && *value;
-  };
-  if (!named("DISPLAY") && !named("WAYLAND_DISPLAY") && !named("SDL_VIDEODRIVER"))
-    throw InputError(kNoDisplay);
-#endif
-}
-
-std::unique_ptr<Presenter> make_sdl_presenter(const std::string& title, int width, int height) {
-  return std::make_unique<SdlPresenter>(title, width, height);
-}
-
 }  // namespace facet
+
+// The module's one entry point (SdlOpen in presenter.h): no exception crosses the module's edge.
+extern "C" __attribute__((visibility("default"))) facet::Presenter* facet_sdl_open(
+    const char* title, int width, int height, char* error, size_t error_size, int* no_display) {
+  try {
+    return new facet::SdlPresenter(title, width, height);
+  } catch (const facet::NoDisplay&) {
+    *no_display = 1;
+  } catch (const std::exception& e) {
+    std::snprintf(error, error_size, "%s", e.what());
+  }
+  return nullptr;
+}

@@ -32,6 +32,11 @@ int start_facet(const std::vector<std::string>& args, const std::string& dir,
   std::vector<char*> argv;
   for (std::string& s : strings) argv.push_back(s.data());
   argv.push_back(nullptr);
+  std::vector<std::string> environment = options.environment;
+  std::vector<char*> envp;
+  for (std::string& entry : environment) envp.push_back(entry.data());
+  for (char** entry = environ; *entry; ++entry) envp.push_back(*entry);
+  envp.push_back(nullptr);
   const std::string out_path = io_dir + "/stdout", err_path = io_dir + "/stderr";
 
   pid_t pid = fork();
@@ -55,7 +60,7 @@ int start_facet(const std::vector<std::string>& args, const std::string& dir,
       if (setrlimit(RLIMIT_FSIZE, &limit) != 0) _exit(125);
     }
     alarm(options.alarm_s);  // a hung facet fails the test instead of hanging the suite
-    execv(argv[0], argv.data());
+    execve(argv[0], argv.data(), envp.data());
     _exit(127);
   }
   if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));

@@ -34,6 +34,7 @@ struct RunOptions {
   // EFBIG, as a write to a full disk fails with ENOSPC.
   uint64_t file_size_bytes = 0;
   unsigned alarm_s = 60;
+  std::vector<std::string> environment;  // NAME=VALUE entries added to the child's environment
 };
 
 // Runs facet with `args` in `dir`; stdout and stderr go through files in `io_dir`.

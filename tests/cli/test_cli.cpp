@@ -702,6 +702,28 @@ TEST_F(CliTest, BenchRejectsZeroFrames) {
   expect_input_error({"bench", "demo", "--frames", "0", "--size", "8x8"}, "error: ");
 }
 
+// SPEC §10 (issue 20's whole-process time): render, info and bench load no window-system or
+// audio library; SDL2 and what it pulls in (about 45 libraries) are a module that `facet view`
+// alone opens (the viewer tests open it). LD_DEBUG=libs has the dynamic loader name every
+// library it initialises, the ones opened later included; libspng shows that it does.
+TEST_F(CliTest, RenderLoadsNoWindowSystemLibrary) {
+  facet::test::RunOptions options;
+  options.environment = {"LD_DEBUG=libs"};
+  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+           {"render", "demo", "-o", "x.png", "--size", "64x48"},
+           {"info", "demo"},
+           {"bench", "demo", "--frames", "1", "--warmup", "0", "--size", "64x48"}}) {
+    SCOPED_TRACE(args[0]);
+    const RunResult r = facet::test::run_facet(args, dir_, io_dir_, options);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("calling init: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("libspng"), std::string::npos) << r.err;
+    for (const char* library : {"libSDL2", "libX11", "libxcb", "libwayland", "libdecor",
+                                "libasound", "libpulse", "libdbus", "libfacet_sdl"})
+      EXPECT_EQ(r.err.find(library), std::string::npos) << args[0] << " loaded " << library;
+  }
+}
+
 TEST_F(CliTest, VersionMentionsTheVersion) {
   RunResult r = run({"--version"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
