@@ -189,6 +189,9 @@ struct Limits {
   uint64_t max_frame_bytes = 16ull << 30;
   // Values (numbers, strings, arrays, objects) in a scene file: about 100 bytes each once read.
   uint64_t max_json_values = 1'000'000;
+  // Materials of one model's MTL libraries (distinct names; one defined again costs nothing):
+  // about 400 bytes each through to the frame, where a real model has hundreds.
+  uint64_t max_materials = 1'000'000;
   // When not empty, every file read (scene, models, MTL, textures) must resolve, symlinks and
   // ".." followed, to a path inside this folder; anything else is a LimitError naming the path.
   std::string sandbox;

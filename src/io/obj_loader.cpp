@@ -294,8 +294,9 @@ bool is_numeric_option(std::string_view name) {
 class MtlParser {
  public:
   MtlParser(const std::string& path, Diagnostics& diagnostics, std::vector<ObjMaterial>& materials,
-            MaterialNames& names)
-      : path_(path),
+            MaterialNames& names, uint64_t max_materials)
+      : max_materials_(max_materials),
+        path_(path),
         folder_(fs::path(path).parent_path()),
         diagnostics_(diagnostics),
         repeated_(path, diagnostics),
@@ -335,6 +336,10 @@ class MtlParser {
         repeated_material_ = ObjMaterial{};
         return;
       }
+      if (materials_.size() >= max_materials_)
+        throw LimitError(
+            path_, line_,
+            fmt::format("more than {} materials, over the material limit", max_materials_));
       current_ = materials_.size();
       materials_.emplace_back();
       materials_.back().name = std::string(name);
@@ -493,6 +498,7 @@ class MtlParser {
     out = path_beside(folder_.string(), unescape_file_name(name));
   }
 
+  uint64_t max_materials_;
   const std::string& path_;
   fs::path folder_;
   Diagnostics& diagnostics_;
@@ -930,7 +936,8 @@ class ObjParser {
       diagnostics_.warn(mtl_path, 0, wide_encoding_message("MTL", encoding) + "; not read");
       return;
     }
-    parse_mtl(text, mtl_path, diagnostics_, model_.materials, material_names_);
+    parse_mtl(text, mtl_path, diagnostics_, model_.materials, material_names_,
+              limits_.max_materials);
   }
 
   // Each polygon's fan (face()) replaced by its triangulation where that differs.
@@ -969,8 +976,8 @@ class ObjParser {
 }  // namespace
 
 void parse_mtl(std::string_view text, const std::string& path, Diagnostics& diagnostics,
-               std::vector<ObjMaterial>& materials, MaterialNames& names) {
-  MtlParser(path, diagnostics, materials, names).parse(text);
+               std::vector<ObjMaterial>& materials, MaterialNames& names, uint64_t max_materials) {
+  MtlParser(path, diagnostics, materials, names, max_materials).parse(text);
 }
 
 MeshFile parse_obj(std::string_view text, const std::string& path, const Limits& limits,

@@ -33,8 +33,10 @@ MeshFile parse_obj(std::string_view text, const std::string& path, const Limits&
 using MaterialNames = std::unordered_map<std::string, size_t>;
 
 // Appends the materials of one MTL library (text in memory, named `path`, texture paths
-// resolved against its folder) to `materials`, and their new names to `names`.
+// resolved against its folder) to `materials`, and their new names to `names`; a LimitError
+// where `materials` would grow past max_materials (Limits::max_materials).
 void parse_mtl(std::string_view text, const std::string& path, Diagnostics& diagnostics,
-               std::vector<ObjMaterial>& materials, MaterialNames& names);
+               std::vector<ObjMaterial>& materials, MaterialNames& names,
+               uint64_t max_materials = Limits{}.max_materials);
 
 }  // namespace facet

@@ -754,5 +754,26 @@ TEST(LoaderScaling, EachMaterialLibraryIsReadOnce) {
   test::expect_under_two_seconds(seconds, "200k mtllib lines");
 }
 
+// Distinct materials are bounded (Limits::max_materials) across all of a model's libraries,
+// where each costs memory; the same name again costs none and is not counted.
+TEST(ObjLoader, MaterialsOverTheLimitAreAnError) {
+  const std::string dir = test::scratch_dir("material_limit");
+  std::ofstream(dir + "/a.mtl") << "newmtl a\nnewmtl b\nnewmtl a\nnewmtl a\n";
+  std::ofstream(dir + "/b.mtl") << "newmtl c\nnewmtl d\n";
+  const std::string text = "mtllib a.mtl\nmtllib b.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  Limits limits;
+  limits.max_materials = 4;
+  Diagnostics diagnostics(false);
+  EXPECT_EQ(parse_obj(text, dir + "/m.obj", limits, diagnostics).materials.size(), 4u);
+  limits.max_materials = 3;
+  try {
+    parse_obj(text, dir + "/m.obj", limits, diagnostics);
+    FAIL() << "a fourth material was accepted under a limit of 3";
+  } catch (const LimitError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              dir + "/b.mtl:2: more than 3 materials, over the material limit");
+  }
+}
+
 }  // namespace
 }  // namespace facet
