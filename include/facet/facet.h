@@ -189,8 +189,8 @@ struct Limits {
   uint64_t max_frame_bytes = 16ull << 30;
   // Values (numbers, strings, arrays, objects) in a scene file: about 100 bytes each once read.
   uint64_t max_json_values = 1'000'000;
-  // Materials of one model's MTL libraries (distinct names; one defined again costs nothing):
-  // about 400 bytes each through to the frame, where a real model has hundreds.
+  // Materials of one model's MTL libraries (distinct names; one defined again costs nothing),
+  // at kBytesPerMaterial each, where a real model has hundreds.
   uint64_t max_materials = 1'000'000;
   // When not empty, every file read (scene, models, MTL, textures) must resolve, symlinks and
   // ".." followed, to a path inside this folder; anything else is a LimitError naming the path.
@@ -198,15 +198,17 @@ struct Limits {
 
   // The defaults above, lowered to fit the memory this process may really use: the least of
   // its address-space limit (RLIMIT_AS), its cgroup's memory.max and the physical memory. A
-  // quarter of that each for decoded textures and triangles (at kBytesPerTriangle), half for a
-  // frame, so
-  // that an input the machine cannot hold is refused before its large allocation instead of
-  // ending in an out-of-memory kill. What `facet` uses where no --max-* flag is given.
+  // quarter of that each for decoded textures, for triangles (at kBytesPerTriangle) and for
+  // materials (at kBytesPerMaterial), half for a frame, so that an input the machine cannot
+  // hold is refused before its large allocation instead of ending in an out-of-memory kill.
+  // What `facet` uses where no --max-* flag is given.
   static Limits for_this_process();
   // Peak memory per triangle of a loaded and rendered mesh (positions, normals, uvs, tangents,
   // indices, the parse's arrays and a frame's vertex and setup outputs), measured on the
   // shared scans with `facet render --stats`.
   static constexpr uint64_t kBytesPerTriangle = 640;
+  // Peak memory per distinct MTL material through to the frame: 2M names took 768 MB.
+  static constexpr uint64_t kBytesPerMaterial = 400;
 };
 
 struct LoadOptions {

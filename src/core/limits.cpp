@@ -47,6 +47,7 @@ Limits Limits::for_this_process() {
   const uint64_t share = usable / 4;
   limits.max_texture_bytes_total = std::min(limits.max_texture_bytes_total, share);
   limits.max_triangles = std::min(limits.max_triangles, share / kBytesPerTriangle);
+  limits.max_materials = std::min(limits.max_materials, share / kBytesPerMaterial);
   limits.max_frame_bytes = std::min(limits.max_frame_bytes, usable / 2);  // the largest one
   return limits;
 }
