@@ -3,6 +3,7 @@
 // encoding builds the file in memory (encode_png), for write_png or a set of outputs to commit.
 #include <spng.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
@@ -109,8 +110,11 @@ Image8 decode_png(const uint8_t* data, size_t size, const std::string& name, con
     const auto dim = static_cast<uint32_t>(limits.max_texture_dimension);
     err = spng_set_image_limits(ctx.get(), dim, dim);
   }
-  // No chunk can be longer than the file itself; the cache caps what spng keeps in memory.
-  if (!err) err = spng_set_chunk_limits(ctx.get(), size, kChunkCacheBytes);
+  // No chunk can be longer than the file itself, nor than the cache that caps what spng keeps
+  // in memory (spng refuses a chunk limit over the cache's, which refused every PNG file over
+  // 16 MB; image data is streamed, not cached).
+  if (!err)
+    err = spng_set_chunk_limits(ctx.get(), std::min(size, kChunkCacheBytes), kChunkCacheBytes);
   if (!err) err = spng_set_png_buffer(ctx.get(), data, size);
   if (err) fail("cannot set up the decoder", err);
 

@@ -617,6 +617,16 @@ TEST(Png, WriteThenDecodeRoundTripsEveryChannelCount) {
   EXPECT_EQ(folder_entries(dir).size(), 4u);  // no temporaries left behind
 }
 
+// A PNG file larger than libspng's 16 MB chunk cache decodes (it was refused as "cannot set up
+// the decoder": the chunk limit was the file's size, which spng allows no larger than the cache).
+TEST(Png, FilesOverSixteenMegabytesDecode) {
+  const Image8 image = test_pattern(4096, 1400, 3);  // 17.2 MB of pixels, stored uncompressed
+  const std::vector<uint8_t> png = encode_png("big.png", image, 0);
+  ASSERT_GT(png.size(), 16u << 20);
+  const Image8 back = decode_png(png.data(), png.size(), "big.png", Limits{}, UINT64_MAX);
+  expect_image(back, 4096, 1400, 3, image.pixels);
+}
+
 TEST(Png, ReferenceAssetsDecode) {
   FACET_REQUIRE_ASSETS_OR_SKIP();
   const Image8 spot = load_image(test::shared_path("assets/spot/spot_texture.png"), Limits{});

@@ -93,7 +93,7 @@ TEST(LoaderScaling, MtlIsLinearInMaterials) {
         Diagnostics diagnostics(false);
         std::vector<ObjMaterial> materials;
         MaterialNames names;
-        parse_mtl(text, path, diagnostics, materials, names);
+        parse_mtl(text, path, diagnostics, materials, names, UINT64_MAX);
       });
   test::expect_linear(scaling, "MTL");
 }
