@@ -309,28 +309,41 @@ void check_outputs_are_not_inputs(const std::vector<std::string>& outputs,
   }
 }
 
-int run_render(const RenderFlags& f, const std::string& output, const std::string& depth,
-               const std::string& linear, int png_level, bool stats) {
+// One file `render` writes: -o (colour), --depth (window depth), --linear, or an --aov.
+struct OutputRequest {
+  facet::Aov aov;
+  std::string path;
+};
+
+// "NAME=FILE" of --aov (SPEC §10).
+OutputRequest parse_aov_flag(const std::string& text) {
+  const size_t equals = text.find('=');
+  if (equals == std::string::npos || equals + 1 == text.size())
+    throw facet::InputError("--aov must be NAME=FILE (NAME one of " +
+                            facet::enum_name_list<facet::Aov>() + "), not \"" + text + "\"");
+  return {facet::parse_enum<facet::Aov>(text.substr(0, equals), "--aov NAME"),
+          text.substr(equals + 1)};
+}
+
+int run_render(const RenderFlags& f, const std::vector<OutputRequest>& requests, int png_level,
+               bool stats) {
   // Check every output's type before any work, so a bad name writes nothing.
-  facet::check_output_path(output, {".png"});
-  if (!depth.empty()) facet::check_output_path(depth, {".npy", ".pfm"});
-  if (!linear.empty()) facet::check_output_path(linear, {".npy", ".pfm"});
+  for (const OutputRequest& request : requests) facet::check_output_path(request.path, request.aov);
   facet::Scene scene = load_scene(f);
-  std::vector<std::string> outputs = {output};
-  for (const std::string& extra : {depth, linear})
-    if (!extra.empty()) outputs.push_back(extra);
+  std::vector<std::string> outputs;
+  for (const OutputRequest& request : requests) {
+    outputs.push_back(request.path);
+    scene.options().aovs |= facet::aov_bit(request.aov);
+  }
   check_outputs_are_not_inputs(outputs, scene.info());
-  scene.options().keep_linear = !linear.empty();
   facet::Renderer renderer;
   facet::Framebuffer frame;
   facet::FrameStats frame_stats = renderer.render(scene, frame);
   report_frame_warnings(frame_stats, f.strict);
   // All or nothing: every file written beside its target first, then all renamed into place.
   facet::OutputFiles files;
-  files.add_png_rgba(output, frame.width, frame.height, frame.rgba8.data(), png_level);
-  if (!depth.empty()) files.add_float_file(depth, frame.width, frame.height, 1, frame.depth.data());
-  if (!linear.empty())
-    files.add_float_file(linear, frame.width, frame.height, 3, frame.linear.data());
+  for (const OutputRequest& request : requests)
+    files.add_output(request.path, frame, request.aov, png_level);
   files.commit();
   if (stats) fmt::print("{}\n", stats_json(frame_stats, peak_rss_kb()));
   return 0;
@@ -435,6 +448,7 @@ int main(int argc, char** argv) {
 
   RenderFlags render_flags, bench_flags, info_flags, view_flags;
   std::string output, depth, linear;
+  std::vector<std::string> aov_flags;
   bool stats = false;
   int png_level = facet::kDefaultPngLevel;
   CLI::App* render = app.add_subcommand("render", "render INPUT to a PNG");
@@ -442,6 +456,14 @@ int main(int argc, char** argv) {
   render->add_option("-o,--output", output, "output PNG")->required();
   render->add_option("--depth", depth, "also write window depth (.npy or .pfm)");
   render->add_option("--linear", linear, "also write linear RGB before exposure (.npy or .pfm)");
+  render
+      ->add_option("--aov", aov_flags,
+                   "also write output NAME (" + facet::enum_name_list<facet::Aov>() +
+                       ") to FILE: .npy; .pfm for depths, normal and linear; 16-bit .png (id+1) "
+                       "for ids; repeatable")
+      ->type_name("NAME=FILE")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   render->add_flag("--stats", stats, "print per-stage times and counts as JSON on stdout");
   render
       ->add_option_function<std::string>(
@@ -516,7 +538,13 @@ int main(int argc, char** argv) {
           facet::simd_targets_compiled(), facet::cuda_status());
       return 0;
     }
-    if (render->parsed()) return run_render(render_flags, output, depth, linear, png_level, stats);
+    if (render->parsed()) {
+      std::vector<OutputRequest> requests = {{facet::Aov::kColor, output}};
+      if (!depth.empty()) requests.push_back({facet::Aov::kWindowDepth, depth});
+      if (!linear.empty()) requests.push_back({facet::Aov::kLinear, linear});
+      for (const std::string& flag : aov_flags) requests.push_back(parse_aov_flag(flag));
+      return run_render(render_flags, requests, png_level, stats);
+    }
     if (bench->parsed()) return run_bench(bench_flags, frames, warmup);
     if (view_app->parsed()) return run_view(view_flags, view);
     if (info->parsed()) return run_info(info_flags);

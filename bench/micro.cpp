@@ -144,8 +144,9 @@ void BM_RasterTile(benchmark::State& state) {
   std::vector<float> depth(ids.size());
   const TileSamples tile{0, 0, samples, ids.data(), depth.data()};
   SceneData scene;
-  const ShadingData alpha = make_shading_data(scene, FrameLighting{}, t.in.vertices, t.in.sources, t.attributes, {},
-                                              t.view, TextureFilter::kBilinear, 1);
+  const ShadingData alpha =
+      make_shading_data(scene, FrameLighting{}, t.in.vertices, t.in.sources, t.attributes, {},
+                        t.view, TextureFilter::kBilinear, 1);
   double area = 0;  // pixels covered, summed over triangles (overdraw included)
   for (const TriangleAttributes& a : t.attributes)
     area += double(a.area2) / 2.0 / double(kSubpixelScale) / double(kSubpixelScale);
@@ -351,7 +352,10 @@ void BM_Resolve(benchmark::State& state) {
   for (glm::vec3& c : linear) c = {u(rng), u(rng), u(rng)};
   for (float& d : visibility.depth) d = u(rng) / 1.2f;
   Framebuffer out;
-  prepare_framebuffer(kWidth, kHeight, false, out);
+  RenderOptions size;
+  size.width = kWidth;
+  size.height = kHeight;
+  prepare_framebuffer(size, out);
   for (auto _ : state) {
     run_resolve(linear, visibility, {}, {0, 0, kWidth, kHeight}, out);
     benchmark::DoNotOptimize(out.rgba8.data());

@@ -31,6 +31,8 @@ facet_tests(test_scene scene facet_scene)
 facet_tests(test_scaling scaling facet_scene SERIAL)
 facet_tests(test_shading shading facet_shading hwy::hwy)
 facet_tests(test_pipeline pipeline facet_pipeline facet)
+# SPEC §10's outputs, cameras and scene building (issue 18), through the public API alone.
+facet_tests(test_api api facet)
 # SPEC §2's defaults for bare models (issue 16): framing, the light rig, warnings, through the API.
 facet_tests(test_defaults defaults facet)
 # The binaries whose tests bound work by the memory it allocates (support/allocation_counter.h).

@@ -51,6 +51,10 @@ struct Camera {
   // camera sees them, so that moving the camera never clips the model away; near_plane and
   // far_plane are then ignored. Giving them (--near, --far) clears it.
   bool fit_depth_range = false;
+  // Perspective only: OpenCV intrinsics in pixels of the rendered image (SPEC §10: pixel centres
+  // at integers, so a centred camera has cx = (width - 1) / 2), for off-centre or non-square
+  // projections; fx = 0, the default, derives them from fov_y with the principal point centred.
+  double fx = 0, fy = 0, cx = 0, cy = 0;
 };
 
 // How messages about a camera name its values: the scene file's keys by default; the command
@@ -71,12 +75,56 @@ struct CameraNames {
 // returned (empty when the camera was fine).
 std::string check_camera(Camera& camera, const CameraNames& names = {});
 
+// Poses and intrinsics in double precision, matrices row-major (SPEC §10).
+using Vec3d = std::array<double, 3>;
+using Mat3d = std::array<double, 9>;
+using Mat4d = std::array<double, 16>;
+constexpr Mat4d kIdentity4 = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+
+// The camera-to-world pose, in OpenGL's camera axes (x right, y up, looking down -z), of a camera
+// at `position` looking at `target` with `up` toward the top of the picture: glm::lookAt's
+// inverse. Throws InputError as check_camera does for a degenerate one.
+Mat4d look_at_pose(const Vec3d& position, const Vec3d& target, const Vec3d& up = {0, 1, 0});
+// OpenCV extrinsics (world to camera: x_cam = R·x_world + t, camera axes x right, y down, z
+// forward) and the pose above, each from the other: the pose's rotation is R^T with its y and
+// z columns negated, its translation -R^T·t.
+Mat4d pose_from_opencv(const Mat3d& R, const Vec3d& t);
+void opencv_from_pose(const Mat4d& pose, Mat3d& R, Vec3d& t);
+// The camera of a pose (its 3×3 must be a rotation: orthonormal, determinant +1, to 1e-5, and
+// every entry finite, else InputError naming `what`), keeping `base`'s projection and depth range.
+Camera camera_from_pose(const Mat4d& pose, const Camera& base = {}, const char* what = "pose");
+// A camera's pose, and its OpenCV K = [fx 0 cx; 0 fy cy; 0 0 1] for a width × height picture
+// (pixel centres at integers); an orthographic camera has no K (InputError).
+Mat4d camera_pose(const Camera& camera);
+Mat3d camera_intrinsics(const Camera& camera, int width, int height);
+// Sets fx, fy, cx, cy from K (InputError unless K has that form with fx, fy > 0).
+void set_intrinsics(Camera& camera, const Mat3d& K, const char* what = "K");
+
 // Where Scene::frame puts the camera: on a sphere about the centre of the scene's bounds.
 struct Orbit {
   float azimuth_degrees = 0;     // 0 looks down -Z; positive turns counter-clockwise seen from +Y
   float elevation_degrees = 20;  // above the horizontal plane through the centre
   float distance = 0;            // from the centre; 0: the nearest that shows the whole scene
 };
+
+// The per-pixel outputs of SPEC §10. Colour (sRGB RGBA) and window depth are always written; each
+// other one fills its Framebuffer field when RenderOptions::aovs has aov_bit of it. Non-colour
+// outputs come from the front-most triangle at the pixel centre (with MSAA, the sample nearest
+// the centre; with SSAA, that of the sample-grid pixel at the centre), never blended.
+enum class Aov {
+  kColor,        // Framebuffer::rgba8
+  kLinear,       // Framebuffer::linear: linear RGB before exposure and clamp
+  kDepth,        // Framebuffer::camera_depth: distance along the camera axis, +inf where nothing
+  kWindowDepth,  // Framebuffer::depth: the nearest covered sample's window depth, 1 where none
+  kNormal,       // Framebuffer::normal: world-space unit normal, interpolated, before normal maps
+  kObjectId,     // Framebuffer::object_id: index in the scene's object list, -1 where nothing
+  kMaterialId,   // Framebuffer::material_id: index in the scene's material list, -1
+  kTriangleId,   // Framebuffer::triangle_id: index of the triangle in its object's mesh, -1
+  kUv,           // Framebuffer::uv: texture coordinates (SPEC §4's, v up), 0 where nothing
+};
+constexpr uint32_t aov_bit(Aov aov) {
+  return 1u << unsigned(aov);
+}
 
 enum class TextureFilter { kNearest, kBilinear, kTrilinear, kAnisotropic };
 enum class CullMode { kBack, kFront, kNone };
@@ -98,6 +146,12 @@ template <>
 struct EnumNames<TextureFilter> {
   static constexpr std::array<std::string_view, 4> kNames = {"nearest", "bilinear", "trilinear",
                                                              "anisotropic"};
+};
+template <>
+struct EnumNames<Aov> {
+  static constexpr std::array<std::string_view, 9> kNames = {
+      "color",       "linear",      "depth", "window_depth", "normal", "object_id",
+      "material_id", "triangle_id", "uv"};
 };
 template <>
 struct EnumNames<CullMode> {
@@ -172,7 +226,10 @@ struct RenderOptions {
   Backend backend = Backend::kCpu;
   float exposure = 1;
   LightRig light_rig = LightRig::kNone;
-  bool keep_linear = false;  // also fill Framebuffer::linear (costs 12 bytes per pixel per frame)
+  // aov_bit of each output to fill besides colour and window depth (Aov); each costs memory
+  // per pixel per frame (linear and normal 12 bytes, uv 8, the others 4).
+  uint32_t aovs = 0;
+  bool wants(Aov aov) const { return (aovs & aov_bit(aov)) != 0; }
 };
 
 // Input limits of SPEC §2; a file over any of them is a LimitError, found before the large
@@ -239,6 +296,46 @@ struct SceneInfo {
   std::vector<std::string> files;
 };
 
+// A mesh from arrays, as Scene::add_mesh reads (and copies) it. Rows of floats per vertex.
+struct MeshArrays {
+  const float* positions = nullptr;  // vertex_count × 3, finite
+  size_t vertex_count = 0;
+  const uint32_t* indices = nullptr;  // triangle_count × 3, counter-clockwise = front
+  size_t triangle_count = 0;
+  const float* normals = nullptr;  // vertex_count × 3, or null: flat face normals
+  const float* uvs = nullptr;      // vertex_count × 2 (SPEC §4: v up), or null: all 0
+  const float* colors = nullptr;   // vertex_count × 3 linear RGB times kd, or null
+};
+
+// An image for Scene::add_texture, rows top first; exactly one of pixels8 and pixels_float.
+struct TextureArrays {
+  int width = 0, height = 0;
+  int channels = 4;                     // 1 (grey), 2 (grey, alpha), 3 (RGB), 4 (RGBA)
+  const uint8_t* pixels8 = nullptr;     // 0..255
+  const float* pixels_float = nullptr;  // as they are: no clamp
+  bool srgb = true;  // colour maps (map_kd, map_ks, map_ke) are sRGB; data maps linear
+};
+
+// The Blinn-Phong material of SPEC §3 and §5, with texture ids from Scene::add_texture (-1 none).
+struct MaterialParams {
+  Vec3 kd{0.8f, 0.8f, 0.8f}, ks{0, 0, 0}, ke{0, 0, 0};
+  float ns = 1, d = 1;
+  int map_kd = -1, map_ks = -1, map_ke = -1, map_d = -1, map_normal = -1;
+  bool alpha_test = false;
+};
+
+enum class LightKind { kPoint, kSpot, kDirectional };
+// A light as a scene file gives it (SPEC §3); angles are half-angles in degrees.
+struct LightParams {
+  LightKind kind = LightKind::kPoint;
+  Vec3 position{0, 0, 0};
+  Vec3 direction{0, -1, 0};  // spot and directional: the way the light travels
+  Vec3 color{1, 1, 1};
+  float power = 100;                         // point and spot: watts
+  float irradiance = 1;                      // directional
+  float inner_angle = 20, outer_angle = 30;  // spot
+};
+
 class SceneData;
 
 // A loaded scene: geometry, materials, textures, lights, and the camera and options that the
@@ -251,6 +348,27 @@ class Scene {
   static Scene load(const std::string& path, const LoadOptions& options = {});
   // The built-in demo scene, generated in code (no files needed), under the given limits.
   static Scene demo(const LoadOptions& options = {});
+  // An empty scene to build in code: SPEC §3's defaults, no objects, no lights.
+  explicit Scene(const Limits& limits = {});
+
+  // Building and editing (SPEC §10). Every argument is checked (InputError naming it, or
+  // LimitError over the limits); a mesh or texture is prepared once, when it is added, and
+  // moving, hiding and relighting between frames prepare nothing again.
+  // Returns the texture's id, for MaterialParams.
+  int add_texture(const TextureArrays& texture);
+  // Returns the material's id (Aov::kMaterialId).
+  int add_material(const MaterialParams& material);
+  // Returns the object's id (Aov::kObjectId); material -1 is the default (SPEC §3: kd 0.8).
+  int add_mesh(const MeshArrays& mesh, int material = -1, const Mat4d& transform = kIdentity4);
+  int add_light(const LightParams& light);  // returns the light's index
+  void set_light(int light, const LightParams& params);
+  void set_transform(int object, const Mat4d& transform);  // object to world, row-major
+  Mat4d transform(int object) const;
+  void set_visible(int object, bool visible);
+  bool visible(int object) const;
+  int object_count() const;
+  int light_count() const;
+  int material_count() const;
 
   Scene(Scene&&) noexcept;
   Scene& operator=(Scene&&) noexcept;
@@ -282,8 +400,12 @@ struct Framebuffer {
   int height = 0;
   std::vector<uint8_t> rgba8;  // sRGB; alpha 255 but where the background is transparent
   std::vector<float> depth;    // window depth of the nearest covered sample, 1 where none
-  std::vector<float> linear;   // linear RGB before exposure and clamp: width*height*3, filled
-                               // only with RenderOptions::keep_linear (else empty)
+  // The outputs of Aov, each filled only when RenderOptions::aovs asks for it (else empty).
+  std::vector<float> linear;        // linear RGB before exposure and clamp: width*height*3
+  std::vector<float> camera_depth;  // Aov::kDepth: width*height
+  std::vector<float> normal;        // width*height*3
+  std::vector<float> uv;            // width*height*2
+  std::vector<int32_t> object_id, material_id, triangle_id;  // width*height each
 };
 
 // Milliseconds spent in each stage of SPEC §6 for one frame, and triangle counts.

@@ -8,10 +8,16 @@
 #include <utility>
 #include <vector>
 
+#include "facet/facet.h"
+
 namespace facet {
 
 // Throws InputError unless `path` ends in one of `extensions` (lower case, with the dot).
 void check_output_path(const std::string& path, std::initializer_list<const char*> extensions);
+// The same for the file types of output `aov` (SPEC §10): color .png; linear, depth,
+// window_depth and normal .npy or .pfm; uv .npy; the ids .npy (int32) or .png (16-bit grey
+// holding id + 1, so 0 is "none").
+void check_output_path(const std::string& path, Aov aov);
 
 // PNG compression: zlib's level, 0 (stored) to 9 (smallest). Below 6 every row is SUB-filtered;
 // from 6 up the encoder tries each filter per row and keeps the smallest, as most PNG writers
@@ -44,6 +50,9 @@ class OutputFiles {
                     int level = kDefaultPngLevel);
   void add_float_file(const std::string& path, int width, int height, int channels,
                       const float* pixels);
+  // Output `aov` of `frame` (which must hold it), as its extension says (check_output_path).
+  void add_output(const std::string& path, const Framebuffer& frame, Aov aov,
+                  int png_level = kDefaultPngLevel);
   // Throws std::runtime_error naming the target whose rename failed (those before it are in
   // place, those after it left as they were).
   void commit();

@@ -20,6 +20,21 @@ void check_output_path(const std::string& path, std::initializer_list<const char
   throw InputError(path, 0, "unsupported output type (expected " + list + ")");
 }
 
+void check_output_path(const std::string& path, Aov aov) {
+  switch (aov) {
+    case Aov::kColor:
+      return check_output_path(path, {".png"});
+    case Aov::kUv:
+      return check_output_path(path, {".npy"});
+    case Aov::kObjectId:
+    case Aov::kMaterialId:
+    case Aov::kTriangleId:
+      return check_output_path(path, {".npy", ".png"});
+    default:
+      return check_output_path(path, {".npy", ".pfm"});
+  }
+}
+
 namespace {
 
 std::vector<uint8_t> png_rgba(const std::string& path, int width, int height, const uint8_t* rgba,
@@ -30,6 +45,43 @@ std::vector<uint8_t> png_rgba(const std::string& path, int width, int height, co
   image.channels = 4;
   image.pixels.assign(rgba, rgba + size_t(width) * height * 4);
   return encode_png(path, image, level);
+}
+
+// Output `aov` of `frame`, encoded as `path`'s extension says.
+std::vector<uint8_t> encode_output(const std::string& path, const Framebuffer& frame, Aov aov,
+                                   int png_level) {
+  const int w = frame.width, h = frame.height;
+  auto floats = [&](const std::vector<float>& values, int channels) {
+    if (values.size() != size_t(w) * h * channels)
+      throw std::invalid_argument("the frame holds no " + std::string(enum_name(aov)));
+    return encode_float_image(path, w, h, channels, values.data());
+  };
+  auto ids = [&](const std::vector<int32_t>& values) {
+    if (values.size() != size_t(w) * h)
+      throw std::invalid_argument("the frame holds no " + std::string(enum_name(aov)));
+    return encode_id_image(path, w, h, values.data(), png_level);
+  };
+  switch (aov) {
+    case Aov::kColor:
+      return png_rgba(path, w, h, frame.rgba8.data(), png_level);
+    case Aov::kLinear:
+      return floats(frame.linear, 3);
+    case Aov::kDepth:
+      return floats(frame.camera_depth, 1);
+    case Aov::kWindowDepth:
+      return floats(frame.depth, 1);
+    case Aov::kNormal:
+      return floats(frame.normal, 3);
+    case Aov::kUv:
+      return floats(frame.uv, 2);
+    case Aov::kObjectId:
+      return ids(frame.object_id);
+    case Aov::kMaterialId:
+      return ids(frame.material_id);
+    case Aov::kTriangleId:
+      return ids(frame.triangle_id);
+  }
+  throw std::invalid_argument("unknown output");
 }
 
 }  // namespace
@@ -58,6 +110,12 @@ void OutputFiles::add_float_file(const std::string& path, int width, int height,
                                  const float* pixels) {
   pending_.emplace_back(
       write_temporary(path, encode_float_image(path, width, height, channels, pixels)), path);
+}
+
+void OutputFiles::add_output(const std::string& path, const Framebuffer& frame, Aov aov,
+                             int png_level) {
+  check_output_path(path, aov);
+  pending_.emplace_back(write_temporary(path, encode_output(path, frame, aov, png_level)), path);
 }
 
 void OutputFiles::commit() {

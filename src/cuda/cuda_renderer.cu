@@ -403,8 +403,11 @@ struct CudaRenderer::Impl {
 };
 
 void CudaRenderer::Impl::upload_scene(const SceneData& s) {
+  // A hidden object's vertices stay (vertex_object keeps its meaning), its triangles are left out;
+  // it is keyed as no geometry, so that showing or hiding it uploads again.
   std::vector<const MeshGeometry*> geometry;
-  for (const Object& object : s.objects) geometry.push_back(object.geometry.get());
+  for (const Object& object : s.objects)
+    geometry.push_back(object.visible ? object.geometry.get() : nullptr);
   if (scene.uploaded_from == &s && scene.geometry == geometry) return;
   std::vector<glm::vec3> positions, normals;
   std::vector<glm::vec2> uvs;
@@ -424,6 +427,7 @@ void CudaRenderer::Impl::upload_scene(const SceneData& s) {
     if (colored) colors.insert(colors.end(), mesh.colors.begin(), mesh.colors.end());
     tangents.insert(tangents.end(), mesh.tangents.begin(), mesh.tangents.end());
     vertex_object.insert(vertex_object.end(), mesh.positions.size(), uint32_t(o));
+    if (!object.visible) continue;
     for (uint32_t index : mesh.indices) indices.push_back(base + index);
     for (uint32_t slot : mesh.triangle_material)
       triangle_material.push_back(uint32_t(object.materials[slot]));
@@ -756,11 +760,11 @@ FrameStats CudaRenderer::draw(const SceneData& s, const FramePlan& plan, Framebu
   stats.shade_ms = elapsed_ms(t);
 
   t = Clock::now();
-  prepare_framebuffer(options.width, options.height, options.keep_linear, out);
+  prepare_framebuffer(options, out);
   const size_t pixels = size_t(options.width) * options.height;
   d.rgba8.resize(pixels * 4);
   d.out_depth.resize(pixels);
-  d.out_linear.resize(options.keep_linear ? pixels * 3 : 0);
+  d.out_linear.resize(options.wants(Aov::kLinear) ? pixels * 3 : 0);
   ResolveTarget target{d.linear.data(),
                        d.depth.data(),
                        view.width,
@@ -771,14 +775,14 @@ FrameStats CudaRenderer::draw(const SceneData& s, const FramePlan& plan, Framebu
                        d.srgb.data(),
                        d.rgba8.data(),
                        d.out_depth.data(),
-                       options.keep_linear ? d.out_linear.data() : nullptr};
+                       options.wants(Aov::kLinear) ? d.out_linear.data() : nullptr};
   target.transparent = options.transparent_background;
   const dim3 block(16, 16), grid(blocks_for(options.width, 16), blocks_for(options.height, 16));
   resolve_kernel<<<grid, block>>>(target, options.height);
   check_launch("resolve kernel");
   d.rgba8.download(out.rgba8.data(), pixels * 4);
   d.out_depth.download(out.depth.data(), pixels);
-  if (options.keep_linear) d.out_linear.download(out.linear.data(), pixels * 3);
+  if (options.wants(Aov::kLinear)) d.out_linear.download(out.linear.data(), pixels * 3);
   stats.resolve_ms = elapsed_ms(t);
   stats.total_ms = elapsed_ms(frame_start);
   return stats;

@@ -90,10 +90,12 @@ void append_text(std::vector<uint8_t>& out, const std::string& text) {
 
 // NumPy format 1.0: magic, version, little-endian header length, then a Python dict literal
 // padded with spaces and a newline so that the data starts on a 64-byte boundary.
-std::vector<uint8_t> encode_npy(int width, int height, int channels, const float* pixels) {
-  std::string dict = "{'descr': '<f4', 'fortran_order': False, 'shape': (" +
+// `values`: width*height*channels 4-byte values (float or int32), `descr` their NumPy type.
+std::vector<uint8_t> encode_npy(const char* descr, int width, int height, int channels,
+                                const void* values) {
+  std::string dict = std::string("{'descr': '") + descr + "', 'fortran_order': False, 'shape': (" +
                      std::to_string(height) + ", " + std::to_string(width) +
-                     (channels == 3 ? ", 3" : "") + "), }";
+                     (channels > 1 ? ", " + std::to_string(channels) : "") + "), }";
   constexpr size_t kPreamble = 10;  // "\x93NUMPY", 2 version bytes, 2 length bytes
   const size_t unpadded = kPreamble + dict.size() + 1;
   dict.append((64 - unpadded % 64) % 64, ' ');
@@ -108,7 +110,12 @@ std::vector<uint8_t> encode_npy(int width, int height, int channels, const float
   out.push_back(static_cast<uint8_t>(dict.size() & 0xFF));
   out.push_back(static_cast<uint8_t>(dict.size() >> 8));
   append_text(out, dict);
-  for (size_t i = 0; i < count; ++i) append_f32_le(out, pixels[i]);
+  const auto* bytes = static_cast<const uint8_t*>(values);
+  for (size_t i = 0; i < count; ++i) {
+    uint32_t bits;
+    std::memcpy(&bits, bytes + i * 4, sizeof bits);
+    for (int k = 0; k < 4; ++k) out.push_back(static_cast<uint8_t>(bits >> (8 * k)));
+  }
   return out;
 }
 
@@ -429,13 +436,32 @@ Image8 load_image(const std::string& path, const Limits& limits, uint64_t max_te
 
 std::vector<uint8_t> encode_float_image(const std::string& path, int width, int height,
                                         int channels, const float* pixels) {
-  if ((channels != 1 && channels != 3) || width <= 0 || height <= 0 || !pixels) {
+  if (channels < 1 || channels > 3 || width <= 0 || height <= 0 || !pixels) {
     throw std::invalid_argument("encode_float_image: bad image for " + path);
   }
   const std::string ext = lower_extension(path);
-  if (ext == ".npy") return encode_npy(width, height, channels, pixels);
-  if (ext == ".pfm") return encode_pfm(width, height, channels, pixels);
-  throw InputError(path, 0, "unknown float image format \"" + ext + "\" (use .npy or .pfm)");
+  if (ext == ".npy") return encode_npy("<f4", width, height, channels, pixels);
+  if (ext == ".pfm" && channels != 2) return encode_pfm(width, height, channels, pixels);
+  throw InputError(path, 0,
+                   "unknown float image format \"" + ext + "\" (use .npy" +
+                       (channels != 2 ? " or .pfm)" : "; PFM has no two-channel form)"));
+}
+
+std::vector<uint8_t> encode_id_image(const std::string& path, int width, int height,
+                                     const int32_t* ids, int png_level) {
+  const std::string ext = lower_extension(path);
+  if (ext == ".npy") return encode_npy("<i4", width, height, 1, ids);
+  if (ext != ".png")
+    throw InputError(path, 0, "unknown id image format \"" + ext + "\" (use .npy or .png)");
+  std::vector<uint16_t> values(size_t(width) * height);
+  for (size_t i = 0; i < values.size(); ++i) {
+    if (ids[i] + 1 > 65535)
+      throw InputError(path, 0,
+                       "id " + std::to_string(ids[i]) +
+                           " does not fit a 16-bit PNG (which holds ids up to 65534): use .npy");
+    values[i] = uint16_t(ids[i] + 1);
+  }
+  return encode_png16(path, width, height, values.data(), png_level);
 }
 
 void write_png(const std::string& path, const Image8& image) {

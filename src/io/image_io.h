@@ -52,11 +52,22 @@ std::vector<uint8_t> encode_png(const std::string& path, const Image8& image,
 // encode_png through a temporary file and rename (write_file_atomically).
 void write_png(const std::string& path, const Image8& image);
 
-// A float32 image (rows top first in `pixels`, channels 1 or 3) as .npy (rows top first, shape
-// (H,W) or (H,W,3), little-endian '<f4') or .pfm (rows bottom first, as PFM defines, negative
-// scale = little-endian), chosen by the extension of `path`. Throws InputError for another.
+// A 16-bit grey PNG of width*height values, rows top first. Throws std::runtime_error when it
+// cannot be encoded (the Windows build, whose stb writer has no 16-bit form, always).
+std::vector<uint8_t> encode_png16(const std::string& path, int width, int height,
+                                  const uint16_t* values, int level = kDefaultPngLevel);
+
+// A float32 image (rows top first in `pixels`, channels 1 to 3) as .npy (rows top first, shape
+// (H,W) or (H,W,C), little-endian '<f4') or .pfm (1 or 3 channels, rows bottom first, as PFM
+// defines, negative scale = little-endian), chosen by the extension of `path`. Throws
+// InputError for another.
 std::vector<uint8_t> encode_float_image(const std::string& path, int width, int height,
                                         int channels, const float* pixels);
+// Per-pixel ids (int32, -1 for none; rows top first) as .npy ('<i4', shape (H,W)) or as a 16-bit
+// grey PNG holding id + 1, so that 0 is "none" (SPEC §10); an id over 65534 does not fit the PNG
+// and is an InputError, as is another extension.
+std::vector<uint8_t> encode_id_image(const std::string& path, int width, int height,
+                                     const int32_t* ids, int png_level = kDefaultPngLevel);
 // encode_float_image through a temporary file and rename (write_file_atomically).
 void write_float_image(const std::string& path, int width, int height, int channels,
                        const float* pixels);

@@ -192,33 +192,22 @@ Image8 decode_png(const uint8_t* data, size_t size, const std::string& name, con
   return image;
 }
 
-std::vector<uint8_t> encode_png(const std::string& path, const Image8& image, int level) {
-  if (image.channels < 1 || image.channels > 4 || image.width <= 0 || image.height <= 0 ||
-      image.pixels.size() != size_t(image.width) * image.height * image.channels) {
-    throw std::invalid_argument("encode_png: malformed image for " + path);
-  }
+namespace {
+
+// libspng's encoder for `ihdr` over the rows `pixels` (16-bit samples in host order).
+std::vector<uint8_t> encode_with_spng(const std::string& path, const spng_ihdr& ihdr,
+                                      const void* pixels, size_t size, int level) {
   SpngContext ctx(spng_ctx_new(SPNG_CTX_ENCODER));
   if (!ctx) throw std::runtime_error("libspng: cannot create an encoder context");
-  static constexpr uint8_t kColourTypes[] = {
-      SPNG_COLOR_TYPE_GRAYSCALE, SPNG_COLOR_TYPE_GRAYSCALE_ALPHA, SPNG_COLOR_TYPE_TRUECOLOR,
-      SPNG_COLOR_TYPE_TRUECOLOR_ALPHA};
-  spng_ihdr ihdr{};
-  ihdr.width = static_cast<uint32_t>(image.width);
-  ihdr.height = static_cast<uint32_t>(image.height);
-  ihdr.bit_depth = 8;
-  ihdr.color_type = kColourTypes[image.channels - 1];
-
   int err = spng_set_option(ctx.get(), SPNG_ENCODE_TO_BUFFER, 1);
   if (!err) err = spng_set_option(ctx.get(), SPNG_IMG_COMPRESSION_LEVEL, level);
   // libspng's adaptive choice filters every row five ways; at the fast levels that costs more
   // than the compression itself (a 1920×1080 render: 152 ms against 56 ms with SUB alone).
   if (!err && level < 6)
     err = spng_set_option(ctx.get(), SPNG_FILTER_CHOICE, SPNG_FILTER_CHOICE_SUB);
-  if (!err) err = spng_set_ihdr(ctx.get(), &ihdr);
-  if (!err) {
-    err = spng_encode_image(ctx.get(), image.pixels.data(), image.pixels.size(), SPNG_FMT_PNG,
-                            SPNG_ENCODE_FINALIZE);
-  }
+  spng_ihdr header = ihdr;
+  if (!err) err = spng_set_ihdr(ctx.get(), &header);
+  if (!err) err = spng_encode_image(ctx.get(), pixels, size, SPNG_FMT_PNG, SPNG_ENCODE_FINALIZE);
   size_t png_size = 0;
   void* png = nullptr;
   if (!err) png = spng_get_png_buffer(ctx.get(), &png_size, &err);
@@ -230,6 +219,36 @@ std::vector<uint8_t> encode_png(const std::string& path, const Image8& image, in
   std::unique_ptr<void, decltype(&std::free)> owned(png, &std::free);
   const auto* bytes = static_cast<const uint8_t*>(png);
   return std::vector<uint8_t>(bytes, bytes + png_size);
+}
+
+}  // namespace
+
+std::vector<uint8_t> encode_png16(const std::string& path, int width, int height,
+                                  const uint16_t* values, int level) {
+  if (width <= 0 || height <= 0) throw std::invalid_argument("encode_png16: empty image " + path);
+  spng_ihdr ihdr{};
+  ihdr.width = static_cast<uint32_t>(width);
+  ihdr.height = static_cast<uint32_t>(height);
+  ihdr.bit_depth = 16;
+  ihdr.color_type = SPNG_COLOR_TYPE_GRAYSCALE;
+  // SPNG_FMT_PNG takes 16-bit samples in host order and writes them big-endian, as PNG says.
+  return encode_with_spng(path, ihdr, values, size_t(width) * height * 2, level);
+}
+
+std::vector<uint8_t> encode_png(const std::string& path, const Image8& image, int level) {
+  if (image.channels < 1 || image.channels > 4 || image.width <= 0 || image.height <= 0 ||
+      image.pixels.size() != size_t(image.width) * image.height * image.channels) {
+    throw std::invalid_argument("encode_png: malformed image for " + path);
+  }
+  static constexpr uint8_t kColourTypes[] = {
+      SPNG_COLOR_TYPE_GRAYSCALE, SPNG_COLOR_TYPE_GRAYSCALE_ALPHA, SPNG_COLOR_TYPE_TRUECOLOR,
+      SPNG_COLOR_TYPE_TRUECOLOR_ALPHA};
+  spng_ihdr ihdr{};
+  ihdr.width = static_cast<uint32_t>(image.width);
+  ihdr.height = static_cast<uint32_t>(image.height);
+  ihdr.bit_depth = 8;
+  ihdr.color_type = kColourTypes[image.channels - 1];
+  return encode_with_spng(path, ihdr, image.pixels.data(), image.pixels.size(), level);
 }
 
 }  // namespace facet

@@ -38,6 +38,11 @@ Image8 decode_png(const uint8_t* data, size_t size, const std::string& name, con
   return decode_stb(data, size, name, limits, max_texels);
 }
 
+std::vector<uint8_t> encode_png16(const std::string& path, int, int, const uint16_t*, int) {
+  throw std::runtime_error(path +
+                           ": this build writes no 16-bit PNG (stb's writer has none): use .npy");
+}
+
 std::vector<uint8_t> encode_png(const std::string& path, const Image8& image, int level) {
   if (image.channels < 1 || image.channels > 4 || image.width <= 0 || image.height <= 0 ||
       image.pixels.size() != size_t(image.width) * image.height * image.channels) {

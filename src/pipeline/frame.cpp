@@ -67,7 +67,7 @@ FrameStats FrameRenderer::draw(const SceneData& scene, const FramePlan& plan, Fr
   FrameStats stats = plan.stats;
   make_texture_views(scene.textures, texture_views_);
   const ShadowSource shadows = draw_shadows_and_geometry(scene, plan, stats);
-  prepare_framebuffer(plan.options.width, plan.options.height, plan.options.keep_linear, out);
+  prepare_framebuffer(plan.options, out);
   // Where ssaa does not divide the tile, output pixels straddle tiles: the tile pass then fills
   // whole-grid buffers, resolved afterwards by rows.
   const RenderOptions& o = plan.options;
@@ -149,6 +149,12 @@ void FrameRenderer::draw_tiles(const FramePlan& plan, const ShadowSource& shadow
   const TileBins& bins = image_.bins;
   const std::vector<TriangleSetup>& triangles = image_.triangles;
   const ShadeInputs inputs{image_.shading, &triangles, plan.background, shadows};
+  const AovInputs aov_inputs{
+      &image_.shading, triangles.data(), &image_.vertices.object_first_triangle,
+      view.eye,        view.forward,     options.ssaa};
+  // The outputs of run_aov_tile; the shade stage's time includes theirs.
+  const bool surface_outputs = (options.aovs & ~(aov_bit(Aov::kColor) | aov_bit(Aov::kLinear) |
+                                                 aov_bit(Aov::kWindowDepth))) != 0;
   const int ssaa = options.ssaa;
   const bool resolve_in_tile = kTileSize % ssaa == 0;
   tile_scratch_.resize(std::max<size_t>(tile_scratch_.size(), size_t(plan.threads)));
@@ -180,9 +186,11 @@ void FrameRenderer::draw_tiles(const FramePlan& plan, const ShadowSource& shadow
                          std::min(samples.x0 + kTileSize, view.width) / ssaa,
                          std::min(samples.y0 + kTileSize, view.height) / ssaa};
     Clock::time_point since = Clock::now();
-    // Binning is conservative, so a tile with an empty bin holds only background. The seed
-    // method, the baseline that knows no bins, tests every pixel of every tile all the same.
-    if (bins.triangles[tile].empty() && resolve_in_tile && method_ == RasterMethod::kBinned) {
+    // Binning is conservative, so a tile with an empty bin holds only background (whose
+    // surface outputs the AOV stage writes from the cleared tile). The seed method, the
+    // baseline that knows no bins, tests every pixel of every tile all the same.
+    if (bins.triangles[tile].empty() && resolve_in_tile && !surface_outputs &&
+        method_ == RasterMethod::kBinned) {
       fill_background(background, rect, out);
       add_since(scratch.resolve_ns, since);
       return;
@@ -194,6 +202,7 @@ void FrameRenderer::draw_tiles(const FramePlan& plan, const ShadowSource& shadow
       run_raster_tile(tile, bins, triangles, image_.shading, view.width, view.height, samples);
     add_since(scratch.raster_ns, since);
     run_shade_tile(inputs, view.width, view.height, samples, scratch.linear.data());
+    if (surface_outputs) run_aov_tile(aov_inputs, samples, out);
     add_since(scratch.shade_ns, since);
     if (resolve_in_tile)
       run_resolve_tile(samples, scratch.linear.data(), resolve_options(options), background, rect,

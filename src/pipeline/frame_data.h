@@ -50,6 +50,9 @@ struct VertexBuffer {
   // MeshGeometry::colors, white for meshes without; empty when no mesh of the scene has any.
   std::vector<glm::vec3> color;
   std::vector<VertexBlock> blocks;  // the vertex stage's scratch, kept between frames
+  // Per scene object, the index of its first SourceTriangle; an object culled or hidden has
+  // none, and the next object starts at the same index. Maps a triangle to its object id.
+  std::vector<uint32_t> object_first_triangle;
 };
 
 // A submitted triangle: indices into VertexBuffer, its material, and whether its object's

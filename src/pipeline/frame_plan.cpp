@@ -22,14 +22,21 @@ int worker_count(int requested) {
 }
 
 // The frame's working memory, estimated before any of it is allocated: per output pixel the
-// Framebuffer (RGBA8, depth, linear) and the largest encoded copy an output file makes (linear
-// .npy, 16 bytes); per sample a depth and per supersampled pixel a linear colour when ssaa does
-// not divide the tile (the whole-grid resolve; otherwise each worker has one tile of them); and
-// per shadow-map face its depth texels, in whole tiles.
+// Framebuffer (RGBA8, depth, linear, the other outputs asked for) and the largest encoded copy
+// an output file makes (linear .npy, 16 bytes); per sample a depth and per supersampled pixel a
+// linear colour when ssaa does not divide the tile (the whole-grid resolve; otherwise each worker
+// has one tile of them); and per shadow-map face its depth texels, in whole tiles.
 uint64_t frame_bytes(const RenderOptions& o, const std::vector<Light>* lights) {
   const uint64_t pixels = uint64_t(o.width) * uint64_t(o.height);
   const uint64_t grid = pixels * uint64_t(o.ssaa) * uint64_t(o.ssaa);
   uint64_t bytes = pixels * (4 + sizeof(float) + 3 * sizeof(float) + 16);
+  for (auto [aov, size] : {std::pair{Aov::kDepth, 4},
+                           {Aov::kNormal, 12},
+                           {Aov::kUv, 8},
+                           {Aov::kObjectId, 4},
+                           {Aov::kMaterialId, 4},
+                           {Aov::kTriangleId, 4}})
+    if (o.wants(aov)) bytes += pixels * uint64_t(size);
   if (kTileSize % o.ssaa != 0)
     bytes += grid * (uint64_t(o.msaa) * sizeof(float) + sizeof(glm::vec3));
   if (lights && o.shadows == ShadowMode::kMap) {
@@ -38,6 +45,24 @@ uint64_t frame_bytes(const RenderOptions& o, const std::vector<Light>* lights) {
     for (const Light& light : *lights) bytes += face * (light.type == LightType::kPoint ? 6 : 1);
   }
   return bytes;
+}
+
+// OpenGL's perspective matrix for OpenCV intrinsics (SPEC §10). A point (x, y, z) of the camera's
+// frame (looking down -z) lands, in OpenCV's pixels (centres at integers, rows down), at
+// u = fx·x/(-z) + cx, v = fy·(-y)/(-z) + cy; SPEC §4's pixel centres are at u + 0.5, v + 0.5,
+// so x_ndc = 2(u + 0.5)/W - 1 and y_ndc = 1 - 2(v + 0.5)/H. Times w = -z, both are linear in
+// (x, y, z), which gives the first two rows; depth is glm::perspective's.
+glm::mat4 intrinsic_projection(const Camera& c, int width, int height) {
+  const double n = c.near_plane, f = c.far_plane;
+  glm::dmat4 p(0.0);
+  p[0][0] = 2.0 * c.fx / width;
+  p[2][0] = 1.0 - 2.0 * (c.cx + 0.5) / width;
+  p[1][1] = 2.0 * c.fy / height;
+  p[2][1] = 2.0 * (c.cy + 0.5) / height - 1.0;
+  p[2][2] = -(f + n) / (f - n);
+  p[2][3] = -1.0;
+  p[3][2] = -2.0 * f * n / (f - n);
+  return glm::mat4(p);
 }
 
 }  // namespace
@@ -78,6 +103,14 @@ void warn_after_drawing(const SceneData& scene, CullMode cull, const Framebuffer
 void validate_options(const RenderOptions& o, const Limits& limits,
                       const std::vector<Light>* lights) {
   validate_option_ranges(o, limits);
+  if (o.backend == Backend::kCuda)
+    for (Aov aov :
+         {Aov::kDepth, Aov::kNormal, Aov::kObjectId, Aov::kMaterialId, Aov::kTriangleId, Aov::kUv})
+      if (o.wants(aov))
+        throw InputError(fmt::format(
+            "the CUDA backend writes colour, linear and window depth; the output \"{}\" needs "
+            "the CPU backend",
+            enum_name(aov)));
   // (The CUDA backend traces its own BVH, shading/bvh.h.)
   if (o.shadows == ShadowMode::kRay && !kRayShadowsAvailable && o.backend == Backend::kCpu)
     throw InputError("ray shadows need Embree, which this build lacks");
@@ -106,11 +139,14 @@ FrameView camera_view(const Camera& camera, const RenderOptions& options) {
   view.samples = options.msaa;
   view.cull = options.cull;
   view.eye = to_glm_vec3(camera.position);
+  view.forward = glm::normalize(to_glm_vec3(camera.look_at) - view.eye);
   glm::mat4 view_matrix =
       glm::lookAt(view.eye, to_glm_vec3(camera.look_at), to_glm_vec3(camera.up));
   const float aspect = float(options.width) / float(options.height);
   glm::mat4 projection;
-  if (camera.projection == Projection::kOrthographic) {
+  if (camera.fx > 0) {
+    projection = intrinsic_projection(camera, options.width, options.height);
+  } else if (camera.projection == Projection::kOrthographic) {
     const float half_height = 0.5f * camera.ortho_height, half_width = half_height * aspect;
     projection = glm::ortho(-half_width, half_width, -half_height, half_height, camera.near_plane,
                             camera.far_plane);

@@ -29,12 +29,22 @@ const SrgbTables& srgb_tables() {
   return tables;
 }
 
-void prepare_framebuffer(int width, int height, bool keep_linear, Framebuffer& out) {
-  out.width = width;
-  out.height = height;
-  out.rgba8.resize(size_t(width) * height * 4);
-  out.depth.resize(size_t(width) * height);
-  out.linear.resize(keep_linear ? size_t(width) * height * 3 : 0);
+void prepare_framebuffer(const RenderOptions& options, Framebuffer& out) {
+  const size_t pixels = size_t(options.width) * options.height;
+  out.width = options.width;
+  out.height = options.height;
+  out.rgba8.resize(pixels * 4);
+  out.depth.resize(pixels);
+  auto size = [&](auto& buffer, Aov aov, size_t channels) {
+    buffer.resize(options.wants(aov) ? pixels * channels : 0);
+  };
+  size(out.linear, Aov::kLinear, 3);
+  size(out.camera_depth, Aov::kDepth, 1);
+  size(out.normal, Aov::kNormal, 3);
+  size(out.uv, Aov::kUv, 2);
+  size(out.object_id, Aov::kObjectId, 1);
+  size(out.material_id, Aov::kMaterialId, 1);
+  size(out.triangle_id, Aov::kTriangleId, 1);
 }
 
 namespace {

@@ -159,6 +159,7 @@ void shadow_map_key(const SceneData& scene, const std::vector<Light>& lights,
   for (const Object& object : scene.objects) {
     const float* m = &object.model[0][0];
     key.objects.insert(key.objects.end(), m, m + 16);
+    key.objects.push_back(object.visible ? 1.0f : 0.0f);
     key.geometry.push_back(object.geometry.get());
   }
 }

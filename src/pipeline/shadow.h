@@ -43,7 +43,7 @@ struct ShadowMapKey {
   TextureFilter filter = TextureFilter::kNearest;  // the alpha test samples with it
   int anisotropy = 0;
   std::vector<float> lights;   // type, position, direction and cone of every light
-  std::vector<float> objects;  // model matrix of every object
+  std::vector<float> objects;  // model matrix and visibility of every object
   std::vector<const void*> geometry;
   bool operator==(const ShadowMapKey&) const = default;
 };

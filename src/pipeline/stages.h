@@ -20,6 +20,7 @@ struct FrameView {
   int samples = 1;            // msaa samples per pixel
   glm::mat4 view_projection{1.0f};
   glm::vec3 eye{0.0f};
+  glm::vec3 forward{0.0f, 0.0f, -1.0f};  // the camera's axis, unit length
   CullMode cull = CullMode::kBack;
   // Slope-scaled depth bias, added to every sample's depth (shadow passes only; 0 otherwise):
   // constant + slope · max(|∂z/∂x|, |∂z/∂y|) per pixel, as glPolygonOffset does.
@@ -35,8 +36,8 @@ struct SetupCounts {
   uint64_t after_clip = 0;  // pieces to rasterize
 };
 
-// vertex.cpp: transforms the vertices of every object not wholly outside the view and lists
-// their triangles, in blocks spread over `threads` threads.
+// vertex.cpp: transforms the vertices of every visible object not wholly outside the view and
+// lists their triangles, in blocks spread over `threads` threads.
 ObjectTransform object_transform(const glm::mat4& model);
 void run_vertex(const SceneData& scene, const FrameView& view, int threads, VertexBuffer& vertices,
                 std::vector<SourceTriangle>& triangles);
@@ -144,13 +145,25 @@ struct ShadeInputs {
 float cpu_shadow_visibility(const ShadowSource& source, int light, glm::vec3 p, glm::vec3 n);
 void run_shade_tile(const ShadeInputs& in, int width, int height, const TileSamples& tile,
                     glm::vec3* linear);
+// aov.cpp: the outputs of Aov other than colour, linear and window depth, for the output pixels
+// whose sample-grid pixel at the centre lies in `tile` (a pixel of a grid of ssaa × ssaa
+// samples has one in exactly one tile): from the triangle its sample nearest the centre holds.
+struct AovInputs {
+  const ShadingData* data;
+  const TriangleSetup* triangles;
+  const std::vector<uint32_t>* object_first_triangle;  // VertexBuffer's
+  glm::vec3 eye, forward;
+  int ssaa;
+};
+void run_aov_tile(const AovInputs& in, const TileSamples& tile, Framebuffer& out);
+
 // resolve.cpp: averages ssaa×ssaa blocks, applies exposure and sRGB, and writes the nearest
 // covered depth per output pixel, for the output pixels in `rect` of a framebuffer that
-// prepare_framebuffer sized.
+// prepare_framebuffer sized (its image size, and the outputs options.aovs asks for).
 struct PixelRect {
   int x0, y0, x1, y1;  // [x0, x1) × [y0, y1)
 };
-void prepare_framebuffer(int width, int height, bool keep_linear, Framebuffer& out);
+void prepare_framebuffer(const RenderOptions& options, Framebuffer& out);
 // What the resolve writes for an output pixel all of whose samples are background, and the
 // fill of a rectangle (at most kTileSize wide) with it: the resolve of a tile no triangle
 // touches, without its samples.

@@ -51,8 +51,10 @@ void run_vertex(const SceneData& scene, const FrameView& view, int threads, Vert
   std::vector<VertexBlock>& blocks = vertices.blocks;
   blocks.clear();
   size_t vertex_count = 0, triangle_count = 0;
+  vertices.object_first_triangle.clear();
   for (const Object& object : scene.objects) {
-    if (outside_view(object, view.view_projection)) continue;
+    vertices.object_first_triangle.push_back(uint32_t(triangle_count));
+    if (!object.visible || outside_view(object, view.view_projection)) continue;
     const size_t nv = object.geometry->positions.size(), nt = object.geometry->indices.size() / 3;
     for (size_t b = 0; b < nv; b += kBlock)
       blocks.push_back({&object, vertex_count, triangle_count, b, std::min(nv, b + kBlock), true});

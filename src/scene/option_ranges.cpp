@@ -118,6 +118,13 @@ std::optional<std::string> camera_error(const Camera& c, const CameraNames& name
     return outside(names.fov_y, kFovY.range);
   if (c.projection == Projection::kOrthographic && !kOrthoHeight.range.contains(c.ortho_height))
     return outside(names.ortho_height, kOrthoHeight.range);
+  if (c.fx != 0) {
+    if (c.projection != Projection::kPerspective)
+      return std::string("intrinsics (fx, fy, cx, cy) need a perspective camera");
+    for (double v : {c.fx, c.fy, c.cx, c.cy})
+      if (!std::isfinite(v)) return std::string("the intrinsics fx, fy, cx, cy must be finite");
+    if (!(c.fx > 0 && c.fy > 0)) return std::string("the focal lengths fx and fy must be > 0");
+  }
   if (c.fit_depth_range) return std::nullopt;
   if (!kNearPlane.range.contains(c.near_plane)) return outside(names.near_plane, kNearPlane.range);
   if (!kFarPlane.range.contains(c.far_plane)) return outside(names.far_plane, kFarPlane.range);

@@ -21,7 +21,7 @@ void SceneData::world_bounds(glm::vec3& lo, glm::vec3& hi) const {
   lo = glm::vec3(INFINITY);
   hi = glm::vec3(-INFINITY);
   for (const Object& object : objects) {
-    if (object.geometry->positions.empty()) continue;
+    if (object.geometry->positions.empty() || !object.visible) continue;
     // The eight corners of the object-space box, transformed: a box that holds the object.
     for (int corner = 0; corner < 8; ++corner) {
       glm::vec3 p{corner & 1 ? object.geometry->bounds_max.x : object.geometry->bounds_min.x,

@@ -72,6 +72,9 @@ struct Object {
   std::shared_ptr<const MeshGeometry> geometry;  // shared by objects instancing one file
   glm::mat4 model{1.0f};                         // T · Rz · Ry · Rx · S (SPEC §3)
   std::vector<int> materials;                    // slot -> SceneData::materials
+  // Hidden objects (Scene::set_visible) are left out of every pass, shadows included, and out
+  // of the bounds; they keep their index, which is their object id (Aov::kObjectId).
+  bool visible = true;
 };
 
 enum class LightType { kPoint, kSpot, kDirectional };
@@ -104,6 +107,7 @@ class SceneData {
   std::string source;                    // the scene file or model it came from, for messages
   std::vector<std::string> input_files;  // every file the load read: scene, models, MTL, images
   int mesh_files = 0;                    // distinct model files loaded
+  int default_material = -1;  // Scene::add_mesh's for meshes given none, made on first use
 
   uint64_t triangle_count() const;
   bool has_vertex_colors() const;  // some object's mesh has them

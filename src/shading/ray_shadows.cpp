@@ -29,6 +29,7 @@ struct RayShadows::Impl {
     glm::mat4 model;
     bool alpha_tested;
     size_t triangles;
+    bool visible;
     bool operator==(const ObjectKey&) const = default;
   };
   const SceneData* built_from = nullptr;
@@ -106,8 +107,8 @@ bool RayShadows::update(const SceneData& scene, int threads) {
   for (const Object& object : scene.objects) {
     bool alpha_tested = false;
     for (int slot : object.materials) alpha_tested |= scene.materials[slot].alpha_tested();
-    keys.push_back(
-        {object.geometry.get(), object.model, alpha_tested, object.geometry->indices.size() / 3});
+    keys.push_back({object.geometry.get(), object.model, alpha_tested,
+                    object.geometry->indices.size() / 3, object.visible});
   }
   if (d.rtc_scene && d.built_from == &scene && d.threads == threads && d.keys == keys) return false;
 
@@ -130,7 +131,7 @@ bool RayShadows::update(const SceneData& scene, int threads) {
     const Object& object = scene.objects[o];
     const MeshGeometry& mesh = *object.geometry;
     size_t triangles = mesh.indices.size() / 3;
-    if (triangles == 0 || mesh.positions.empty()) continue;
+    if (triangles == 0 || mesh.positions.empty() || !object.visible) continue;
     RTCGeometry geometry = rtcNewGeometry(d.device, RTC_GEOMETRY_TYPE_TRIANGLE);
     // Embree-owned copies, so the BVH never points into a SceneData that may be freed.
     auto* vertices = static_cast<float*>(

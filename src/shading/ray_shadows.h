@@ -29,7 +29,8 @@ class RayShadows {
 
   // Makes the BVH match `scene`, building it with at most `threads` Embree threads. It is rebuilt
   // only when the scene's geometry changed since the last call: another SceneData address, or
-  // another object list (mesh, model matrix, whether it is alpha-tested, triangle count). Textures
+  // another object list (mesh, model matrix, whether it is alpha-tested, triangle count,
+  // visibility). Textures
   // and materials are read from `scene` at query time, so `scene` must outlive the queries that
   // follow. Returns true when it rebuilt. Throws InputError without Embree.
   bool update(const SceneData& scene, int threads);

@@ -49,7 +49,7 @@ TEST(Turntable, EveryViewIsLit) {
     scene.options().width = 200;
     scene.options().height = 150;
     scene.options().transparent_background = true;
-    scene.options().keep_linear = true;
+    scene.options().aovs |= facet::aov_bit(facet::Aov::kLinear);
     Renderer renderer;
     Framebuffer frame;
     double dimmest = INFINITY, brightest = 0;

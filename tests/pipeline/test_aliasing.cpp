@@ -27,7 +27,7 @@ std::vector<float> render_floor(const std::string& filter, int ssaa) {
   LoadOptions options;
   options.limits.max_samples_per_pixel = 32 * 32;
   Scene scene = Scene::load(dir + "/scene.json", options);
-  scene.options().keep_linear = true;
+  scene.options().aovs |= facet::aov_bit(facet::Aov::kLinear);
   Renderer renderer;
   Framebuffer frame;
   renderer.render(scene, frame);

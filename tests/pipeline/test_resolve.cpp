@@ -35,7 +35,10 @@ TEST(Resolve, SrgbEncodingIsCorrectlyRounded) {
   std::vector<glm::vec3> linear(values.size());
   for (size_t i = 0; i < values.size(); ++i) linear[i] = glm::vec3(values[i]);
   Framebuffer out;
-  prepare_framebuffer(width, height, false, out);
+  RenderOptions size;
+  size.width = width;
+  size.height = height;
+  prepare_framebuffer(size, out);
   run_resolve(linear, visibility, {}, {0, 0, width, height}, out);
 
   int wrong = 0;

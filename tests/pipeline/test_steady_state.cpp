@@ -49,7 +49,7 @@ TEST(SteadyState, SupersampledAnisotropicAllocatesNothing) {
   Scene scene = small_demo(160, 90);
   scene.options().ssaa = 2;
   scene.options().filter = TextureFilter::kAnisotropic;
-  scene.options().keep_linear = true;
+  scene.options().aovs |= facet::aov_bit(facet::Aov::kLinear);
   EXPECT_EQ(allocations_in_steady_state(scene), 0);
 }
 
