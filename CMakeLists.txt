@@ -8,6 +8,17 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
+# Every layer goes into libfacet.so and the Python module as well as into the executables, and
+# exports nothing but include/facet/'s FACET_API declarations.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+include(GNUInstallDirs)
+
+# What a build makes besides the library: the Python module's build (pyproject.toml) turns the
+# rest off.
+option(FACET_TOOLS "build the CLI, the viewer, the examples, the reference, benchmarks and tests"
+       ON)
 
 # SPEC §4: the transforms and setup that feed snapping must round identically everywhere.
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>
@@ -115,14 +126,32 @@ else()
   target_link_libraries(facet_cuda PUBLIC facet_pipeline)
 endif()
 
-# The public API (include/facet/) over the layers.
+# The public API (include/facet/) over the layers: compiled once, into the static `facet` that
+# facet's own programs link, and into libfacet.so (`facet_shared`, facet::facet once installed).
 file(GLOB api_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/api/*.cpp)
-add_library(facet STATIC ${api_sources})
-target_include_directories(facet PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src)
+add_library(facet_api OBJECT ${api_sources})
+target_include_directories(facet_api PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+                                     PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(facet_api PRIVATE facet_pipeline facet_cuda Threads::Threads)
+target_compile_definitions(facet_api PRIVATE FACET_VERSION="${PROJECT_VERSION}"
+                                             FACET_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+add_library(facet STATIC $<TARGET_OBJECTS:facet_api>)
+target_include_directories(facet PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(facet PRIVATE facet_pipeline facet_cuda Threads::Threads)
-target_compile_definitions(facet PRIVATE FACET_VERSION="${PROJECT_VERSION}"
-                                         FACET_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+if(NOT WIN32)
+  add_library(facet_shared SHARED $<TARGET_OBJECTS:facet_api>)
+  target_include_directories(facet_shared
+                             PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+                                    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(facet_shared PRIVATE facet_pipeline facet_cuda Threads::Threads)
+  set_target_properties(facet_shared PROPERTIES OUTPUT_NAME facet EXPORT_NAME facet
+                                                VERSION ${PROJECT_VERSION} SOVERSION 0)
+  # Nothing of the static layers but what the API reaches, and no undefined symbol left over.
+  target_link_options(facet_shared PRIVATE -Wl,--no-undefined -Wl,--exclude-libs,ALL)
+  include(cmake/install.cmake)
+endif()
 
+if(FACET_TOOLS)
 # The viewer (SPEC §8, include/facet/viewer.h): SDL2 where it is found, the native GDI window on
 # Windows; without either, `facet view` says so and exits 2. All platform code is in the
 # presenter files; the rest of src/present/ is portable.
@@ -208,4 +237,11 @@ endif()
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
+endif()
+endif()
+
+# The Python module (python/, SPEC §10), built by `pip install .` through scikit-build-core.
+option(FACET_PYTHON "build the Python module (needs nanobind)" OFF)
+if(FACET_PYTHON)
+  add_subdirectory(python)
 endif()

@@ -88,3 +88,11 @@ if(FACET_VIEWER)
   endif()
   add_dependencies(test_present facet_cli)
 endif()
+
+# Issue 18: the installed C++ package (cmake --install, find_package, pkg-config).
+if(TARGET facet_shared)
+  add_test(NAME package_install
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/test_package.sh ${CMAKE_BINARY_DIR}
+                   ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/package_install)
+  set_tests_properties(package_install PROPERTIES TIMEOUT 300)
+endif()

@@ -12,6 +12,8 @@
 #include <string_view>
 #include <vector>
 
+#include "facet/export.h"
+
 namespace facet {
 
 using Vec3 = std::array<float, 3>;
@@ -20,7 +22,7 @@ using Vec3 = std::array<float, 3>;
 // as "error: ..." and exits with code 2.
 // The message is always one line of at most about 1 KiB: control characters become '?', and a
 // longer quote from the file is cut.
-class InputError : public std::runtime_error {
+class FACET_API InputError : public std::runtime_error {
  public:
   explicit InputError(const std::string& message);
   // "FILE:LINE: message"; line 0 leaves the line out, an empty file leaves both out.
@@ -29,7 +31,7 @@ class InputError : public std::runtime_error {
 
 // Input over one of the Limits below, or a read outside Limits::sandbox. Always an error (exit 2),
 // even where a merely broken file is only a warning (a texture): the limits guard the machine.
-class LimitError : public InputError {
+class FACET_API LimitError : public InputError {
  public:
   using InputError::InputError;
 };
@@ -73,7 +75,7 @@ struct CameraNames {
 // vector, fov_y outside (0, 180), ortho_height <= 0, near <= 0 or >= far). An up parallel to the
 // view direction is replaced by the world axis least aligned with it; the warning saying so is
 // returned (empty when the camera was fine).
-std::string check_camera(Camera& camera, const CameraNames& names = {});
+FACET_API std::string check_camera(Camera& camera, const CameraNames& names = {});
 
 // Poses and intrinsics in double precision, matrices row-major (SPEC §10).
 using Vec3d = std::array<double, 3>;
@@ -84,21 +86,23 @@ constexpr Mat4d kIdentity4 = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
 // The camera-to-world pose, in OpenGL's camera axes (x right, y up, looking down -z), of a camera
 // at `position` looking at `target` with `up` toward the top of the picture: glm::lookAt's
 // inverse. Throws InputError as check_camera does for a degenerate one.
-Mat4d look_at_pose(const Vec3d& position, const Vec3d& target, const Vec3d& up = {0, 1, 0});
+FACET_API Mat4d look_at_pose(const Vec3d& position, const Vec3d& target,
+                             const Vec3d& up = {0, 1, 0});
 // OpenCV extrinsics (world to camera: x_cam = R·x_world + t, camera axes x right, y down, z
 // forward) and the pose above, each from the other: the pose's rotation is R^T with its y and
 // z columns negated, its translation -R^T·t.
-Mat4d pose_from_opencv(const Mat3d& R, const Vec3d& t);
-void opencv_from_pose(const Mat4d& pose, Mat3d& R, Vec3d& t);
+FACET_API Mat4d pose_from_opencv(const Mat3d& R, const Vec3d& t);
+FACET_API void opencv_from_pose(const Mat4d& pose, Mat3d& R, Vec3d& t);
 // The camera of a pose (its 3×3 must be a rotation: orthonormal, determinant +1, to 1e-5, and
 // every entry finite, else InputError naming `what`), keeping `base`'s projection and depth range.
-Camera camera_from_pose(const Mat4d& pose, const Camera& base = {}, const char* what = "pose");
+FACET_API Camera camera_from_pose(const Mat4d& pose, const Camera& base = {},
+                                  const char* what = "pose");
 // A camera's pose, and its OpenCV K = [fx 0 cx; 0 fy cy; 0 0 1] for a width × height picture
 // (pixel centres at integers); an orthographic camera has no K (InputError).
-Mat4d camera_pose(const Camera& camera);
-Mat3d camera_intrinsics(const Camera& camera, int width, int height);
+FACET_API Mat4d camera_pose(const Camera& camera);
+FACET_API Mat3d camera_intrinsics(const Camera& camera, int width, int height);
 // Sets fx, fy, cx, cy from K (InputError unless K has that form with fx, fy > 0).
-void set_intrinsics(Camera& camera, const Mat3d& K, const char* what = "K");
+FACET_API void set_intrinsics(Camera& camera, const Mat3d& K, const char* what = "K");
 
 // Where Scene::frame puts the camera: on a sphere about the centre of the scene's bounds.
 struct Orbit {
@@ -259,7 +263,7 @@ struct Limits {
   // materials (at kBytesPerMaterial), half for a frame, so that an input the machine cannot
   // hold is refused before its large allocation instead of ending in an out-of-memory kill.
   // What `facet` uses where no --max-* flag is given.
-  static Limits for_this_process();
+  FACET_API static Limits for_this_process();
   // Peak memory per triangle of a loaded and rendered mesh (positions, normals, uvs, tangents,
   // indices, the parse's arrays and a frame's vertex and setup outputs), measured on the
   // shared scans with `facet render --stats`.
@@ -340,7 +344,7 @@ class SceneData;
 
 // A loaded scene: geometry, materials, textures, lights, and the camera and options that the
 // scene file gave (or their defaults), which the caller may change before rendering.
-class Scene {
+class FACET_API Scene {
  public:
   // Loads a .json scene or a bare model (.obj, .ply, .stl); a bare model gets a camera framing
   // its bounding sphere that fits its depth range, the studio light rig and no face culling
@@ -426,7 +430,7 @@ class RendererState;
 
 // Renders scenes. Keeps its working memory between frames, so rendering the same size again
 // allocates nothing new.
-class Renderer {
+class FACET_API Renderer {
  public:
   Renderer();
   ~Renderer();
@@ -444,21 +448,21 @@ class Renderer {
 // The viewer's wireframe overlay: every triangle edge of `scene`, projected as its camera and
 // options project the frame, drawn over `frame` (rendered from them, depth included) where the
 // frame's depth shows nothing nearer.
-void draw_wireframe(const Scene& scene, Framebuffer& frame);
+FACET_API void draw_wireframe(const Scene& scene, Framebuffer& frame);
 
 // "0.1.0", and the build type ("Release", "Debug").
-const char* version();
-const char* build_type();
+FACET_API const char* version();
+FACET_API const char* build_type();
 // The SIMD target the kernels dispatch to on this CPU ("AVX3", "AVX2", "SSE4", …) and every target
 // compiled in, space-separated.
-const char* simd_target();
-const char* simd_targets_compiled();
+FACET_API const char* simd_target();
+FACET_API const char* simd_targets_compiled();
 // Keeps the kernels to the target `name` ("SSE4", any case) or an older one, so that different
 // CPUs render the same bytes; false, changing nothing, unless `name` is compiled in and this CPU
 // has it. The CLI calls it with the environment variable FACET_SIMD.
-bool cap_simd_target(const char* name);
+FACET_API bool cap_simd_target(const char* name);
 // Whether the CUDA backend is compiled in and, if so, the GPU it would use or why none is usable:
 // "not compiled in", "NVIDIA H100 80GB HBM3 (sm_90)", "compiled in; no usable GPU: …".
-std::string cuda_status();
+FACET_API std::string cuda_status();
 
 }  // namespace facet

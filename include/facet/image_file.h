@@ -13,11 +13,12 @@
 namespace facet {
 
 // Throws InputError unless `path` ends in one of `extensions` (lower case, with the dot).
-void check_output_path(const std::string& path, std::initializer_list<const char*> extensions);
+FACET_API void check_output_path(const std::string& path,
+                                 std::initializer_list<const char*> extensions);
 // The same for the file types of output `aov` (SPEC §10): color .png; linear, depth,
 // window_depth and normal .npy or .pfm; uv .npy; the ids .npy (int32) or .png (16-bit grey
 // holding id + 1, so 0 is "none").
-void check_output_path(const std::string& path, Aov aov);
+FACET_API void check_output_path(const std::string& path, Aov aov);
 
 // PNG compression: zlib's level, 0 (stored) to 9 (smallest). Below 6 every row is SUB-filtered;
 // from 6 up the encoder tries each filter per row and keeps the smallest, as most PNG writers
@@ -26,20 +27,20 @@ void check_output_path(const std::string& path, Aov aov);
 inline constexpr int kDefaultPngLevel = 1;
 
 // rgba: width*height*4 bytes, rows top first. Throws std::runtime_error on I/O failure.
-void write_png_rgba(const std::string& path, int width, int height, const uint8_t* rgba,
-                    int level = kDefaultPngLevel);
+FACET_API void write_png_rgba(const std::string& path, int width, int height, const uint8_t* rgba,
+                              int level = kDefaultPngLevel);
 
 // pixels: width*height*channels floats (channels 1 or 3), rows top first. `.npy` keeps that
 // order; `.pfm` stores rows bottom first, as the format defines.
-void write_float_file(const std::string& path, int width, int height, int channels,
-                      const float* pixels);
+FACET_API void write_float_file(const std::string& path, int width, int height, int channels,
+                                const float* pixels);
 
 // A command's outputs, all or nothing: each add_* writes its file's complete new content to a
 // temporary beside it; commit() then renames them all into place. Until commit() every target
 // is as it was, and a failure on the way (a folder that does not exist, a full disk) or the
 // destruction of an uncommitted set removes the temporaries. A process killed between two of
 // commit()'s renames can leave some targets new and some old, each one complete.
-class OutputFiles {
+class FACET_API OutputFiles {
  public:
   OutputFiles() = default;
   OutputFiles(const OutputFiles&) = delete;
