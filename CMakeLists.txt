@@ -138,7 +138,8 @@ target_compile_definitions(facet_api PRIVATE FACET_VERSION="${PROJECT_VERSION}"
 add_library(facet STATIC $<TARGET_OBJECTS:facet_api>)
 target_include_directories(facet PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(facet PRIVATE facet_pipeline facet_cuda Threads::Threads)
-if(NOT WIN32)
+# (A wheel's build, under scikit-build-core, needs only the Python module.)
+if(NOT WIN32 AND NOT SKBUILD)
   add_library(facet_shared SHARED $<TARGET_OBJECTS:facet_api>)
   target_include_directories(facet_shared
                              PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>

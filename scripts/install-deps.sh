@@ -7,8 +7,9 @@ packages=(cmake ninja-build g++ pkg-config libglm-dev nlohmann-json3-dev libcli1
           libspng-dev libstb-dev zlib1g-dev libgtest-dev libbenchmark-dev libembree-dev libhwy-dev
           # facet view's SDL2 window (the viewer is left out without it)
           libsdl2-dev
-          # tests/golden and tools/reference/compare.py (standard library only)
-          python3
+          # tests/golden and tools/reference/compare.py (standard library only); the Python
+          # module's build (headers) and tests (venvs, and Debian's numpy 1.24 beside PyPI's 2.x)
+          python3 python3-dev python3-venv python3-numpy
           # tools/reference: EGL/GL headers and glvnd loaders, Mesa's EGL and llvmpipe (which
           # --no-install-recommends would otherwise leave out)
           libegl-dev libopengl-dev libgl-dev libegl1 libegl-mesa0 libgl1-mesa-dri)

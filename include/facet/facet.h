@@ -27,6 +27,13 @@ class FACET_API InputError : public std::runtime_error {
   explicit InputError(const std::string& message);
   // "FILE:LINE: message"; line 0 leaves the line out, an empty file leaves both out.
   InputError(const std::string& file, int line, const std::string& message);
+  // The file and line at fault, as given: empty and 0 where none is.
+  const std::string& file() const noexcept { return file_; }
+  int line() const noexcept { return line_; }
+
+ private:
+  std::string file_;
+  int line_ = 0;
 };
 
 // Input over one of the Limits below, or a read outside Limits::sandbox. Always an error (exit 2),
@@ -440,6 +447,9 @@ class FACET_API Renderer {
   // Renders `scene` with its camera and options into `out` (resized as needed).
   // Throws InputError for options out of range (size, samples, a feature not built here).
   FrameStats render(const Scene& scene, Framebuffer& out);
+  // The same with another camera and options than the scene's own (the scene is left as it is).
+  FrameStats render(const Scene& scene, const Camera& camera, const RenderOptions& options,
+                    Framebuffer& out);
 
  private:
   std::unique_ptr<RendererState> state_;

@@ -95,8 +95,12 @@ Renderer::Renderer() : state_(std::make_unique<RendererState>()) {}
 Renderer::~Renderer() = default;
 
 FrameStats Renderer::render(const Scene& scene, Framebuffer& out) {
-  return state_->backend(scene.options().backend)
-      .render(SceneAccess::data(scene), scene.camera(), scene.options(), out);
+  return render(scene, scene.camera(), scene.options(), out);
+}
+
+FrameStats Renderer::render(const Scene& scene, const Camera& camera, const RenderOptions& options,
+                            Framebuffer& out) {
+  return state_->backend(options.backend).render(SceneAccess::data(scene), camera, options, out);
 }
 
 std::string cuda_status() {

@@ -29,7 +29,7 @@ std::string locate(const std::string& file, int line, const std::string& message
 InputError::InputError(const std::string& message) : std::runtime_error(locate("", 0, message)) {}
 
 InputError::InputError(const std::string& file, int line, const std::string& message)
-    : std::runtime_error(locate(file, line, message)) {}
+    : std::runtime_error(locate(file, line, message)), file_(file), line_(line) {}
 
 void Diagnostics::warn(const std::string& file, int line, const std::string& message) {
   if (strict_) throw InputError(file, line, message);
