@@ -30,6 +30,11 @@ inline constexpr int kDefaultPngLevel = 1;
 FACET_API void write_png_rgba(const std::string& path, int width, int height, const uint8_t* rgba,
                               int level = kDefaultPngLevel);
 
+// ids: width*height int32 (-1 for none), rows top first, as a 16-bit grey PNG holding id + 1, so
+// that 0 is "none" (SPEC §10); InputError for an id over 65534, which does not fit.
+FACET_API void write_id_png(const std::string& path, int width, int height, const int32_t* ids,
+                            int level = kDefaultPngLevel);
+
 // pixels: width*height*channels floats (channels 1 or 3), rows top first. `.npy` keeps that
 // order; `.pfm` stores rows bottom first, as the format defines.
 FACET_API void write_float_file(const std::string& path, int width, int height, int channels,

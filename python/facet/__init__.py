@@ -19,6 +19,7 @@ from ._facet import (
     Scene,
     __version__,
     simd_target,
+    write_png,
 )
 
 __all__ = [
@@ -29,4 +30,5 @@ __all__ = [
     "Scene",
     "__version__",
     "simd_target",
+    "write_png",
 ]

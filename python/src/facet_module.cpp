@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "facet/facet.h"
+#include "facet/image_file.h"
 
 namespace nb = nanobind;
 using namespace nb::literals;
@@ -656,6 +657,35 @@ struct PyRenderer {
   }
 };
 
+// facet.write_png: colour (uint8, (H, W), (H, W, 3) or (H, W, 4)) as 8-bit RGBA, ids (int32
+// (H, W)) as 16-bit grey holding id + 1; written through a temporary file and a rename.
+void write_png(nb::handle path, nb::handle image) {
+  const std::string file = nb::cast<std::string>(nb::str(path));
+  const auto a = as_array(image, "image", "of uint8 colour or int32 ids");
+  check_contiguous(a, "image");
+  if (a.dtype() == nb::dtype<int32_t>() && a.ndim() == 2) {
+    const int32_t* ids = static_cast<const int32_t*>(a.data());
+    nb::gil_scoped_release released;
+    facet::write_id_png(file, int(a.shape(1)), int(a.shape(0)), ids);
+    return;
+  }
+  if (a.dtype() != nb::dtype<uint8_t>())
+    throw nb::type_error(
+        ("image must be uint8 colour or int32 ids, not " + dtype_text(a.dtype())).c_str());
+  const int channels = a.ndim() == 3 ? int(a.shape(2)) : 1;
+  if ((a.ndim() != 2 && a.ndim() != 3) || channels == 2 || channels > 4)
+    throw nb::value_error(
+        ("image must have shape (H, W), (H, W, 3) or (H, W, 4), not " + shape_text(a)).c_str());
+  const size_t pixels = a.shape(0) * a.shape(1);
+  const auto* in = static_cast<const uint8_t*>(a.data());
+  std::vector<uint8_t> rgba(pixels * 4, 255);
+  for (size_t p = 0; p < pixels; ++p)
+    for (int c = 0; c < (channels == 4 ? 4 : 3); ++c)
+      rgba[p * 4 + c] = in[p * channels + (channels == 1 ? 0 : c)];
+  nb::gil_scoped_release released;
+  facet::write_png_rgba(file, int(a.shape(1)), int(a.shape(0)), rgba.data());
+}
+
 }  // namespace
 
 NB_MODULE(_facet, m) {
@@ -861,4 +891,8 @@ NB_MODULE(_facet, m) {
               "Where the last frame's colour buffer is: the address its numpy array shares.");
 
   m.def("simd_target", &facet::simd_target, "The SIMD target the kernels use on this CPU.");
+  m.def("write_png", &write_png, "path"_a, "image"_a,
+        "Writes a PNG: uint8 colour ((H, W), (H, W, 3), (H, W, 4)) as 8-bit RGBA, or int32 ids "
+        "(H, W) as 16-bit grey holding id + 1 (0: nothing). Through a temporary file and a "
+        "rename: never half-written.");
 }

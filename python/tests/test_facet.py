@@ -21,8 +21,9 @@ HERE = Path(__file__).resolve().parent
 CLI = os.environ.get("FACET_CLI")
 
 
-def read_png_rgba(path):
-    """An 8-bit RGBA PNG as facet writes it by default (every row SUB-filtered), without PIL."""
+def read_png(path):
+    """A PNG as facet writes it by default (every row SUB-filtered), without PIL: 8-bit RGBA as
+    uint8 (H, W, 4), 16-bit grey as uint16 (H, W)."""
     data = Path(path).read_bytes()
     assert data[:8] == b"\x89PNG\r\n\x1a\n"
     pos, chunks = 8, []
@@ -31,16 +32,20 @@ def read_png_rgba(path):
         kind, body = data[pos + 4 : pos + 8], data[pos + 8 : pos + 8 + length]
         if kind == b"IHDR":
             width, height = int.from_bytes(body[:4], "big"), int.from_bytes(body[4:8], "big")
-            assert body[8] == 8 and body[9] == 6, "8-bit RGBA"
+            depth, colour = body[8], body[9]
+            assert (depth, colour) in ((8, 6), (16, 0)), "8-bit RGBA or 16-bit grey"
         elif kind == b"IDAT":
             chunks.append(body)
         pos += 12 + length
     rows = np.frombuffer(zlib.decompress(b"".join(chunks)), np.uint8).reshape(height, -1)
     assert set(np.unique(rows[:, 0])) <= {0, 1}, "filters NONE and SUB only"
-    pixels = rows[:, 1:].reshape(height, width, 4).astype(np.int64)
+    pixels = rows[:, 1:].reshape(height, width, -1).astype(np.int64)  # bytes per pixel: 4 or 2
     sub = rows[:, 0] == 1
-    pixels[sub] = np.cumsum(pixels[sub], axis=1)  # SUB: each byte adds the one 4 before it
-    return (pixels % 256).astype(np.uint8)
+    pixels[sub] = np.cumsum(pixels[sub], axis=1)  # SUB: each byte adds the one a pixel before
+    pixels %= 256
+    if depth == 8:
+        return pixels.astype(np.uint8)
+    return (pixels[..., 0] * 256 + pixels[..., 1]).astype(np.uint16)
 
 
 def cube_arrays():
@@ -72,7 +77,7 @@ def test_python_and_cli_render_the_same_bytes(tmp_path):
                     "--msaa", "4"], check=True)
     scene = facet.Scene.load(str(tmp_path / "cube.obj"))
     out = facet.Renderer().render(scene, msaa=4)
-    cli = read_png_rgba(tmp_path / "cli.png")
+    cli = read_png(tmp_path / "cli.png")
     assert cli.shape == out["color"].shape == (720, 1280, 4)
     assert np.array_equal(cli, out["color"])
 
@@ -290,3 +295,21 @@ def test_input_errors_carry_file_and_line(tmp_path):
     assert info.value.file == str(bad) and info.value.line == 4
     with pytest.raises(facet.LimitError):
         facet.Scene.load(str(bad), max_file_bytes=4)
+
+
+def test_the_dataset_example_writes_100_views(tmp_path):
+    example = HERE.parent.parent / "examples" / "dataset.py"
+    subprocess.run([sys.executable, str(example), str(example.parent / "models/spot/spot_triangulated.obj"),
+                    str(tmp_path)], check=True, timeout=300)
+    cameras = __import__("json").loads((tmp_path / "cameras.json").read_text())
+    assert len(cameras["views"]) == 100
+    for view in (0, 37, 99):
+        color = read_png(tmp_path / f"{view:03d}_color.png")
+        mask = read_png(tmp_path / f"{view:03d}_mask.png")
+        depth = np.load(tmp_path / f"{view:03d}_depth.npy")
+        assert color.shape == (512, 512, 4) and mask.shape == depth.shape == (512, 512)
+        # One object, id 0, stored as 1; the mask is exactly where depth is finite.
+        assert set(np.unique(mask)) == {0, 1}
+        assert np.array_equal(mask == 1, np.isfinite(depth))
+        K = np.array(cameras["views"][view]["K"])
+        assert K[0, 2] == 255.5 and K[1, 2] == 255.5

@@ -91,6 +91,11 @@ void write_png_rgba(const std::string& path, int width, int height, const uint8_
   write_file_atomically(path, png_rgba(path, width, height, rgba, level));
 }
 
+void write_id_png(const std::string& path, int width, int height, const int32_t* ids, int level) {
+  check_output_path(path, {".png"});
+  write_file_atomically(path, encode_id_image(path, width, height, ids, level));
+}
+
 void write_float_file(const std::string& path, int width, int height, int channels,
                       const float* pixels) {
   write_float_image(path, width, height, channels, pixels);

@@ -899,3 +899,88 @@ TEST_F(CliTest, MessagesNameTheRealCause) {
   EXPECT_EQ(named.exit_code, 0) << named.err;
   EXPECT_TRUE(is_png(path(long_name)));
 }
+
+// ---- Per-pixel outputs (--aov, SPEC §10) -----------------------------------------------------
+
+namespace {
+
+// The int32 values of an .npy of shape (H, W) written by facet ('<i4').
+std::vector<int32_t> read_id_npy(const std::string& path, int& width, int& height) {
+  const std::string bytes = read_bytes(path);
+  const size_t header_length = uint8_t(bytes[8]) | size_t(uint8_t(bytes[9])) << 8;
+  const std::string header = bytes.substr(10, header_length);
+  EXPECT_NE(header.find("'descr': '<i4'"), std::string::npos) << header;
+  const size_t shape = header.find("'shape': (");
+  EXPECT_EQ(std::sscanf(header.c_str() + shape + 10, "%d, %d)", &height, &width), 2) << header;
+  std::vector<int32_t> ids(size_t(width) * height);
+  EXPECT_EQ(bytes.size(), 10 + header_length + ids.size() * 4);
+  std::memcpy(ids.data(), bytes.data() + 10 + header_length, ids.size() * 4);
+  return ids;
+}
+
+}  // namespace
+
+TEST_F(CliTest, AovOutputsAreWrittenTogetherInTheirFormats) {
+  // One sample per pixel, where "the nearest covered sample" of window depth and "the sample
+  // nearest the centre" of the other outputs are the same sample.
+  RunResult r = run({"render",  "demo",
+                     "-o",      "c.png",
+                     "--size",  "64x48",
+                     "--msaa",  "1",
+                     "--depth", "wd1.npy",
+                     "--aov",   "window_depth=wd2.npy",
+                     "--aov",   "depth=d.npy",
+                     "--aov",   "normal=n.pfm",
+                     "--aov",   "uv=uv.npy",
+                     "--aov",   "object_id=o.npy",
+                     "--aov",   "object_id=o.png",
+                     "--aov",   "triangle_id=t.npy",
+                     "--aov",   "material_id=m.png"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // --depth and --aov window_depth are one output.
+  EXPECT_EQ(read_bytes(path("wd1.npy")), read_bytes(path("wd2.npy")));
+  const FloatImage depth = read_npy(path("d.npy")), window = read_npy(path("wd1.npy"));
+  const FloatImage normal = read_pfm(path("n.pfm")), uv = read_npy(path("uv.npy"));
+  EXPECT_EQ(normal.channels, 3);
+  EXPECT_EQ(uv.channels, 2);
+  int width = 0, height = 0;
+  const std::vector<int32_t> objects = read_id_npy(path("o.npy"), width, height);
+  ASSERT_EQ(width, 64);
+  ASSERT_EQ(height, 48);
+  // Where the window depth says nothing is drawn, every output says so too; elsewhere the depth
+  // is a distance in front of the camera and the normal a unit vector.
+  int covered = 0;
+  std::set<int32_t> seen;
+  for (size_t p = 0; p < objects.size(); ++p) {
+    const bool nothing = window.pixels[p] == 1.0f;
+    EXPECT_EQ(nothing, objects[p] == -1) << p;
+    EXPECT_EQ(nothing, std::isinf(depth.pixels[p])) << p;
+    if (nothing) continue;
+    ++covered;
+    seen.insert(objects[p]);
+    EXPECT_GT(depth.pixels[p], 0.1f);
+    const float* n = &normal.pixels[p * 3];
+    EXPECT_NEAR(n[0] * n[0] + n[1] * n[1] + n[2] * n[2], 1.0f, 1e-4f);
+  }
+  EXPECT_GT(covered, 1000);
+  EXPECT_GE(seen.size(), 3u);  // the floor and some of the objects
+  // The 16-bit PNG of ids: grey, 16 bits per sample (IHDR at byte 16).
+  const std::string png = read_bytes(path("o.png"));
+  ASSERT_GT(png.size(), 26u);
+  EXPECT_EQ(uint8_t(png[24]), 16);  // bit depth
+  EXPECT_EQ(uint8_t(png[25]), 0);   // colour type: grey
+}
+
+TEST_F(CliTest, BadAovRequestsWriteNothing) {
+  for (const std::vector<std::string>& flags : {std::vector<std::string>{"--aov", "colour=x.npy"},
+                                                {"--aov", "uv=x.pfm"},
+                                                {"--aov", "depth"},
+                                                {"--aov", "object_id=x.exr"}}) {
+    std::vector<std::string> args = {"render", "demo", "-o", "c.png", "--size", "32x24"};
+    args.insert(args.end(), flags.begin(), flags.end());
+    RunResult r = run(args);
+    EXPECT_EQ(r.exit_code, 2) << describe(args, r);
+    EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
+    EXPECT_TRUE(listing().empty()) << describe(args, r);
+  }
+}

@@ -5,7 +5,7 @@
 # audio library (SPEC §10).
 #   test_package.sh BUILD_DIR SOURCE_DIR WORK_DIR
 set -euo pipefail
-build=$1 source=$2 work=$3
+build=$(realpath "$1") source=$(realpath "$2") work=$3
 rm -rf "$work" && mkdir -p "$work"
 prefix=$work/prefix
 cmake --install "$build" --prefix "$prefix" > "$work/install.log"
@@ -48,17 +48,22 @@ with open(sys.argv[1], "w") as f:
             a = j * (n + 1) + i + 1
             f.write(f"f {a} {a + 1} {a + n + 2}\nf {a} {a + n + 2} {a + n + 1}\n")
 PY
-(cd "$work" && exec ./minimal-pc grid.obj grid.png > grid.txt) &
-pid=$!
-maps=""
-for _ in $(seq 200); do
-  [[ -r /proc/$pid/maps ]] && maps=$(cat /proc/$pid/maps 2>/dev/null || true)
-  grep -q libfacet <<<"$maps" && break
-  sleep 0.01
-done
-wait $pid
-grep -q libfacet <<<"$maps" || { echo "FAIL: could not read the process's maps"; exit 1; }
-if grep -E "$window_libraries" <<<"$maps"; then
-  echo "FAIL: a rendering process mapped a window-system or audio library"; exit 1
-fi
-echo "package: installed, built with find_package and pkg-config, renders; no window library"
+# The example on the installed library, and `facet render` itself.
+maps_while_running() {  # NAME_IN_MAPS COMMAND...: the maps of COMMAND once NAME shows in them
+  local name=$1; shift
+  (cd "$work" && exec "$@" > /dev/null) &
+  local pid=$! maps=""
+  for _ in $(seq 500); do
+    maps=$(cat /proc/$pid/maps 2>/dev/null || true)
+    grep -q "$name" <<<"$maps" && break
+    sleep 0.005
+  done
+  wait $pid
+  grep -q "$name" <<<"$maps" || { echo "FAIL: could not read the maps of $*" >&2; exit 1; }
+  if grep -E "$window_libraries" <<<"$maps"; then
+    echo "FAIL: $* mapped a window-system or audio library" >&2; exit 1
+  fi
+}
+maps_while_running libfacet.so ./minimal-pc grid.obj grid.png
+maps_while_running libspng "$build/facet" render grid.obj -o grid-cli.png
+echo "package: installed, built with find_package and pkg-config, renders; no window library mapped"
