@@ -19,6 +19,11 @@ extra=$(find "$prefix/lib" -maxdepth 1 -name '*.a' -o -maxdepth 1 -name '*.so*' 
 [[ -z $extra ]] || { echo "FAIL: more than libfacet installed: $extra"; exit 1; }
 
 window_libraries='libSDL|libX11|libxcb|libwayland|libpulse|libasound|libGL|libEGL'
+# A sanitized build's library needs its runtime loaded first in the programs built against it,
+# which are not sanitized themselves (preset asan).
+runtime=$(ldd "$library" | awk '/libasan|libtsan/ {print $3}')
+run=()
+[[ -z $runtime ]] || run=(env "LD_PRELOAD=$runtime")
 if ldd "$library" | grep -E "$window_libraries"; then
   echo "FAIL: libfacet.so links a window-system or audio library"; exit 1
 fi
@@ -27,13 +32,13 @@ fi
 cmake -S "$source/examples" -B "$work/cmake-build" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" \
   -DCMAKE_BUILD_RPATH="$prefix/lib" > "$work/configure.log"
 cmake --build "$work/cmake-build" > "$work/build.log"
-(cd "$work" && ./cmake-build/minimal > cmake.txt && mv minimal.png cmake.png)
+(cd "$work" && "${run[@]}" ./cmake-build/minimal > cmake.txt && mv minimal.png cmake.png)
 [[ -s $work/cmake.png ]] || { echo "FAIL: the find_package build wrote no picture"; exit 1; }
 
 # pkg-config
 flags=$(PKG_CONFIG_PATH=$prefix/lib/pkgconfig pkg-config --cflags --libs facet)
 g++ "$source/examples/minimal.cpp" $flags -Wl,-rpath,"$prefix/lib" -o "$work/minimal-pc"
-(cd "$work" && ./minimal-pc > pc.txt && mv minimal.png pc.png)
+(cd "$work" && "${run[@]}" ./minimal-pc > pc.txt && mv minimal.png pc.png)
 cmp "$work/cmake.png" "$work/pc.png" || { echo "FAIL: the two builds rendered differently"; exit 1; }
 
 # The maps of a rendering process, read while it works: a grid of 2 million triangles keeps it
@@ -64,6 +69,6 @@ maps_while_running() {  # NAME_IN_MAPS COMMAND...: the maps of COMMAND once NAME
     echo "FAIL: $* mapped a window-system or audio library" >&2; exit 1
   fi
 }
-maps_while_running libfacet.so ./minimal-pc grid.obj grid.png
+maps_while_running libfacet.so "${run[@]}" ./minimal-pc grid.obj grid.png
 maps_while_running libspng "$build/facet" render grid.obj -o grid-cli.png
 echo "package: installed, built with find_package and pkg-config, renders; no window library mapped"
