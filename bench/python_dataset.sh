@@ -40,10 +40,14 @@ work=build/bench-python-dataset
 rm -rf $work && mkdir -p $work/loop
 $venv/bin/python bench/python_dataset.py orbit "$model" > $work/orbit.txt
 
-run() {  # run SIDE ROUND COMMAND...: appends "wall_s max_rss_kib" to $work/SIDE.times
-  local side=$1 round=$2; shift 2
-  /usr/bin/time -f "%e %M" -o $work/time.txt "$@" > $work/$side.$round.log 2>&1
-  cat $work/time.txt >> $work/$side.times
+busy() {  # CPU jiffies spent by the whole machine so far (all but idle and iowait)
+  read -r _ u n s _ _ i si st _ < /proc/stat; echo $((u + n + s + i + si + st))
+}
+run() {  # run SIDE ROUND COMMAND...: appends "wall_s max_rss_kib user_s sys_s machine_busy_jiffies clk_tck"
+  local side=$1 round=$2 before; shift 2
+  before=$(busy)
+  /usr/bin/time -f "%e %M %U %S" -o $work/time.txt "$@" > $work/$side.$round.log 2>&1
+  echo "$(cat $work/time.txt) $(( $(busy) - before )) $(getconf CLK_TCK)" >> $work/$side.times
 }
 for r in $(seq "$rounds"); do
   run facet "$r" build/venv-numpy2/bin/python bench/python_dataset.py facet "$model" $work/facet.counts
@@ -63,9 +67,12 @@ import numpy as np
 from PIL import Image
 w = sys.argv[1]
 med = {}
+foreign = 0.0
 for side in ("facet", "pyrender", "loop", "facet_msaa4"):
     runs = [tuple(map(float, l.split())) for l in open(f"{w}/{side}.times")]
-    med[side] = (statistics.median(t for t, _ in runs), statistics.median(m for _, m in runs) / 1024)
+    med[side] = (statistics.median(r[0] for r in runs), statistics.median(r[1] for r in runs) / 1024)
+    # CPU time other processes took during a run: timings are only worth quoting when it is ~0.
+    foreign = max([foreign] + [r[4] / r[5] - r[2] - r[3] for r in runs])
 p_t, p_m = med["pyrender"]
 print("\n| side | wall s (median) | peak MiB (median) | pyrender / side time | side / pyrender memory |")
 print("|---|---:|---:|---:|---:|")
@@ -73,6 +80,9 @@ names = {"facet": "facet (Python)", "pyrender": "pyrender 0.1.45 (EGL llvmpipe)"
          "loop": "shell loop (`facet render` ×100)", "facet_msaa4": "facet (Python), msaa=4"}
 for side, (t, m) in med.items():
     print(f"| {names[side]} | {t:.2f} | {m:.0f} | {p_t / t:.2f}× | {m / p_m:.2f}× |")
+
+print(f"\nCPU used by other processes during one run: at most {foreign:.1f} s"
+      + (" -- the machine was busy, rerun on a quiet one" if foreign > 1 else " (quiet)"))
 
 # Do the sides draw the same picture? Per-view mask pixel counts and mean depth over the mask.
 def counts(side):

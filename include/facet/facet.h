@@ -419,6 +419,34 @@ struct Framebuffer {
   std::vector<int32_t> object_id, material_id, triangle_id;  // width*height each
 };
 
+// visit(buffer, channels) on the Framebuffer vector that holds output `aov` (uint8_t for colour,
+// float or int32_t for the others) and its values per pixel: the one table of which field is
+// which output, for the code that sizes, writes or hands them over.
+template <typename Frame, typename Visit>
+decltype(auto) visit_output(Frame& frame, Aov aov, Visit&& visit) {
+  switch (aov) {
+    case Aov::kColor:
+      return visit(frame.rgba8, 4);
+    case Aov::kLinear:
+      return visit(frame.linear, 3);
+    case Aov::kDepth:
+      return visit(frame.camera_depth, 1);
+    case Aov::kWindowDepth:
+      return visit(frame.depth, 1);
+    case Aov::kNormal:
+      return visit(frame.normal, 3);
+    case Aov::kUv:
+      return visit(frame.uv, 2);
+    case Aov::kObjectId:
+      return visit(frame.object_id, 1);
+    case Aov::kMaterialId:
+      return visit(frame.material_id, 1);
+    case Aov::kTriangleId:
+      break;
+  }
+  return visit(frame.triangle_id, 1);
+}
+
 // Milliseconds spent in each stage of SPEC §6 for one frame, and triangle counts.
 struct FrameStats {
   double vertex_ms = 0, setup_ms = 0, bin_ms = 0, raster_ms = 0, shade_ms = 0, resolve_ms = 0,

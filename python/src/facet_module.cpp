@@ -580,38 +580,12 @@ void apply_options(facet::RenderOptions& o, const nb::kwargs& kwargs) {
 nb::dict frame_dict(facet::Framebuffer&& f, const std::vector<facet::Aov>& aovs) {
   const size_t h = size_t(f.height), w = size_t(f.width);
   nb::dict d;
-  for (facet::Aov aov : aovs) {
-    const char* name = facet::EnumNames<facet::Aov>::kNames[size_t(aov)].data();
-    switch (aov) {
-      case facet::Aov::kColor:
-        d[name] = owned_array(std::move(f.rgba8), {h, w, 4});
-        break;
-      case facet::Aov::kLinear:
-        d[name] = owned_array(std::move(f.linear), {h, w, 3});
-        break;
-      case facet::Aov::kDepth:
-        d[name] = owned_array(std::move(f.camera_depth), {h, w});
-        break;
-      case facet::Aov::kWindowDepth:
-        d[name] = owned_array(std::move(f.depth), {h, w});
-        break;
-      case facet::Aov::kNormal:
-        d[name] = owned_array(std::move(f.normal), {h, w, 3});
-        break;
-      case facet::Aov::kUv:
-        d[name] = owned_array(std::move(f.uv), {h, w, 2});
-        break;
-      case facet::Aov::kObjectId:
-        d[name] = owned_array(std::move(f.object_id), {h, w});
-        break;
-      case facet::Aov::kMaterialId:
-        d[name] = owned_array(std::move(f.material_id), {h, w});
-        break;
-      case facet::Aov::kTriangleId:
-        d[name] = owned_array(std::move(f.triangle_id), {h, w});
-        break;
-    }
-  }
+  for (facet::Aov aov : aovs)
+    d[facet::EnumNames<facet::Aov>::kNames[size_t(aov)].data()] =
+        facet::visit_output(f, aov, [&](auto& buffer, int channels) {
+          return channels == 1 ? owned_array(std::move(buffer), {h, w})
+                               : owned_array(std::move(buffer), {h, w, size_t(channels)});
+        });
   return d;
 }
 

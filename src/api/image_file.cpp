@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <type_traits>
 
 #include "core/diagnostics.h"
 #include "io/image_io.h"
@@ -51,37 +52,17 @@ std::vector<uint8_t> png_rgba(const std::string& path, int width, int height, co
 std::vector<uint8_t> encode_output(const std::string& path, const Framebuffer& frame, Aov aov,
                                    int png_level) {
   const int w = frame.width, h = frame.height;
-  auto floats = [&](const std::vector<float>& values, int channels) {
+  return visit_output(frame, aov, [&](const auto& values, int channels) {
+    using Value = typename std::decay_t<decltype(values)>::value_type;
     if (values.size() != size_t(w) * h * channels)
       throw std::invalid_argument("the frame holds no " + std::string(enum_name(aov)));
-    return encode_float_image(path, w, h, channels, values.data());
-  };
-  auto ids = [&](const std::vector<int32_t>& values) {
-    if (values.size() != size_t(w) * h)
-      throw std::invalid_argument("the frame holds no " + std::string(enum_name(aov)));
-    return encode_id_image(path, w, h, values.data(), png_level);
-  };
-  switch (aov) {
-    case Aov::kColor:
-      return png_rgba(path, w, h, frame.rgba8.data(), png_level);
-    case Aov::kLinear:
-      return floats(frame.linear, 3);
-    case Aov::kDepth:
-      return floats(frame.camera_depth, 1);
-    case Aov::kWindowDepth:
-      return floats(frame.depth, 1);
-    case Aov::kNormal:
-      return floats(frame.normal, 3);
-    case Aov::kUv:
-      return floats(frame.uv, 2);
-    case Aov::kObjectId:
-      return ids(frame.object_id);
-    case Aov::kMaterialId:
-      return ids(frame.material_id);
-    case Aov::kTriangleId:
-      return ids(frame.triangle_id);
-  }
-  throw std::invalid_argument("unknown output");
+    if constexpr (std::is_same_v<Value, uint8_t>)
+      return png_rgba(path, w, h, values.data(), png_level);
+    else if constexpr (std::is_same_v<Value, float>)
+      return encode_float_image(path, w, h, channels, values.data());
+    else
+      return encode_id_image(path, w, h, values.data(), png_level);
+  });
 }
 
 }  // namespace

@@ -33,18 +33,14 @@ void prepare_framebuffer(const RenderOptions& options, Framebuffer& out) {
   const size_t pixels = size_t(options.width) * options.height;
   out.width = options.width;
   out.height = options.height;
-  out.rgba8.resize(pixels * 4);
-  out.depth.resize(pixels);
-  auto size = [&](auto& buffer, Aov aov, size_t channels) {
-    buffer.resize(options.wants(aov) ? pixels * channels : 0);
-  };
-  size(out.linear, Aov::kLinear, 3);
-  size(out.camera_depth, Aov::kDepth, 1);
-  size(out.normal, Aov::kNormal, 3);
-  size(out.uv, Aov::kUv, 2);
-  size(out.object_id, Aov::kObjectId, 1);
-  size(out.material_id, Aov::kMaterialId, 1);
-  size(out.triangle_id, Aov::kTriangleId, 1);
+  // Colour and window depth always; the others as asked.
+  for (size_t i = 0; i < EnumNames<Aov>::kNames.size(); ++i) {
+    const Aov aov = Aov(i);
+    const bool wanted = aov == Aov::kColor || aov == Aov::kWindowDepth || options.wants(aov);
+    visit_output(out, aov, [&](auto& buffer, int channels) {
+      buffer.resize(wanted ? pixels * size_t(channels) : 0);
+    });
+  }
 }
 
 namespace {
