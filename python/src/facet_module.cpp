@@ -345,11 +345,23 @@ facet::Limits limits_from(const nb::kwargs& kwargs) {
   return limits;
 }
 
-facet::Scene scene_load(const std::string& path, nb::handle sandbox, bool strict,
+// A str or an os.PathLike (pathlib.Path) as os.fspath gives it.
+std::string file_path(nb::handle path, const char* what) {
+  if (!nb::isinstance<nb::str>(path) && !nb::hasattr(path, "__fspath__"))
+    throw nb::type_error(
+        (std::string(what) + " must be a str or a path, not " + python_type_name(path)).c_str());
+  nb::object text = nb::module_::import_("os").attr("fspath")(path);
+  if (!nb::isinstance<nb::str>(text))
+    throw nb::type_error((std::string(what) + " must be a str or a path, not bytes").c_str());
+  return nb::cast<std::string>(text);
+}
+
+facet::Scene scene_load(nb::handle path_object, nb::handle sandbox, bool strict,
                         const std::string& up_axis, const nb::kwargs& limits) {
+  const std::string path = file_path(path_object, "path");
   facet::LoadOptions options;
   options.limits = limits_from(limits);
-  if (!sandbox.is_none()) options.limits.sandbox = nb::cast<std::string>(nb::str(sandbox));
+  if (!sandbox.is_none()) options.limits.sandbox = file_path(sandbox, "sandbox");
   options.strict = strict;
   options.up_axis = facet::parse_enum<facet::Axis>(up_axis, "up_axis");
   nb::gil_scoped_release released;
@@ -634,7 +646,7 @@ struct PyRenderer {
 // facet.write_png: colour (uint8, (H, W), (H, W, 3) or (H, W, 4)) as 8-bit RGBA, ids (int32
 // (H, W)) as 16-bit grey holding id + 1; written through a temporary file and a rename.
 void write_png(nb::handle path, nb::handle image) {
-  const std::string file = nb::cast<std::string>(nb::str(path));
+  const std::string file = file_path(path, "path");
   const auto a = as_array(image, "image", "of uint8 colour or int32 ids");
   check_contiguous(a, "image");
   if (a.dtype() == nb::dtype<int32_t>() && a.ndim() == 2) {

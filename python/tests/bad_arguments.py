@@ -74,6 +74,8 @@ calls = [
     ("R not a rotation", lambda: facet.Camera.from_opencv(K, np.ones((3, 3)), t, 32, 24), facet.InputError, "R"),
     ("t length", lambda: facet.Camera.from_opencv(K, R, np.zeros(2), 32, 24), ValueError, "t"),
     ("load a folder", lambda: facet.Scene.load("/"), facet.InputError, "/"),
+    ("load a number", lambda: facet.Scene.load(42), TypeError, "path"),
+    ("write_png a float image", lambda: facet.write_png("x.png", np.zeros((4, 4), np.float32)), TypeError, "image"),
     ("load unknown limit", lambda: facet.Scene.load("x.obj", max_tris=4), TypeError, "max_tris"),
     ("load up_axis", lambda: facet.Scene.load("x.obj", up_axis="up"), facet.InputError, "up_axis"),
     ("renderer threads", lambda: facet.Renderer(threads=-2), ValueError, "threads"),

@@ -294,7 +294,7 @@ def test_input_errors_carry_file_and_line(tmp_path):
         facet.Scene.load(str(bad), strict=True)
     assert info.value.file == str(bad) and info.value.line == 4
     with pytest.raises(facet.LimitError):
-        facet.Scene.load(str(bad), max_file_bytes=4)
+        facet.Scene.load(bad, max_file_bytes=4)  # a pathlib.Path as well as a str
 
 
 def test_the_dataset_example_writes_100_views(tmp_path):
