@@ -255,16 +255,15 @@ void finish_camera(PyCamera& c) {
   facet::check_camera(checked);
 }
 
-PyCamera camera_look_at(nb::handle position, nb::handle target, nb::handle up, float fov_y,
-                        int width, int height, nb::handle near_plane, nb::handle far_plane,
-                        nb::handle ortho_height) {
+// A perspective (or, with ortho_height, orthographic) camera at `pose`: what look_at and
+// from_pose share once each has its pose.
+PyCamera camera_at_pose(const facet::Mat4d& pose, float fov_y, int width, int height,
+                        nb::handle near_plane, nb::handle far_plane, nb::handle ortho_height) {
   check_size(width, height);
   PyCamera c;
   c.width = width;
   c.height = height;
-  const facet::Vec3d p = triple<double>(position, "position"), t = triple<double>(target, "target"),
-                     u = triple<double>(up, "up");
-  c.pose = facet::look_at_pose(p, t, u);
+  c.pose = pose;
   c.camera = facet::camera_from_pose(c.pose);
   c.camera.fov_y_degrees = fov_y;
   if (!ortho_height.is_none()) {
@@ -276,22 +275,19 @@ PyCamera camera_look_at(nb::handle position, nb::handle target, nb::handle up, f
   return c;
 }
 
+PyCamera camera_look_at(nb::handle position, nb::handle target, nb::handle up, float fov_y,
+                        int width, int height, nb::handle near_plane, nb::handle far_plane,
+                        nb::handle ortho_height) {
+  const facet::Mat4d pose =
+      facet::look_at_pose(triple<double>(position, "position"), triple<double>(target, "target"),
+                          triple<double>(up, "up"));
+  return camera_at_pose(pose, fov_y, width, height, near_plane, far_plane, ortho_height);
+}
+
 PyCamera camera_from_pose(nb::handle pose, float fov_y, int width, int height,
                           nb::handle near_plane, nb::handle far_plane, nb::handle ortho_height) {
-  check_size(width, height);
-  PyCamera c;
-  c.width = width;
-  c.height = height;
-  c.pose = square_matrix<4>(pose, "pose");
-  c.camera = facet::camera_from_pose(c.pose);
-  c.camera.fov_y_degrees = fov_y;
-  if (!ortho_height.is_none()) {
-    c.camera.projection = facet::Projection::kOrthographic;
-    c.camera.ortho_height = nb::cast<float>(ortho_height);
-  }
-  set_depth_range(c.camera, near_plane, far_plane);
-  finish_camera(c);
-  return c;
+  return camera_at_pose(square_matrix<4>(pose, "pose"), fov_y, width, height, near_plane, far_plane,
+                        ortho_height);
 }
 
 PyCamera camera_from_opencv(nb::handle K, nb::handle R, nb::handle t, int width, int height,
