@@ -151,7 +151,8 @@ struct SamplePattern {
   int count;
   int8_t offset[8][2];
 };
-FACET_HD inline SamplePattern sample_pattern(int samples) {
+constexpr int64_t kSampleUnit = kSubpixelScale / 16;  // pattern offsets are in 1/16 pixel
+FACET_HD constexpr SamplePattern sample_pattern(int samples) {
   switch (samples) {
     case 2:
       return {2, {{4, 4}, {-4, -4}}};

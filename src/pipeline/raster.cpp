@@ -12,60 +12,71 @@
 namespace facet {
 namespace {
 
-// The part of one-sample triangle t in the tile's [x0, x1] × [y0, y1] as a DepthRows from column
-// first_x, when its edges step little enough for 32-bit lanes (raster_simd.h): a narrow span
-// where t is at most kNarrowColumns wide there, else whole rows of the tile. rows.rows = 0:
-// nothing of t in the rectangle.
+// The part of triangle t in the tile's columns [x0, x1] and rows [y0, y1] as a DepthRows from
+// column first_x (raster_simd.h): a narrow span where t is at most kNarrowColumns wide there,
+// else whole rows of the tile. rows.rows = 0: nothing of t in the rectangle.
 static_assert(kRowSpanColumns == kTileSize, "a row span is a row of the tile");
-bool row_span(const TriangleSetup& t, int x0, int y0, int x1, int y1, const SamplePattern& pattern,
-              DepthRows& rows, int& first_x) {
-  for (int k = 0; k < 3; ++k)
-    if (std::abs(int64_t(t.a[k]) * kSubpixelScale) >= kRowSpanMaxStep) return false;
-  const int tile_x0 = x0;
+void row_span(const TriangleSetup& t, int tile_x0, int x0, int y0, int x1, int y1,
+              const SamplePattern& pattern, DepthRows& rows, int& first_x) {
   x0 = std::max(x0, t.min_x);
   x1 = std::min(x1, t.max_x);
   y0 = std::max(y0, t.min_y);
   y1 = std::min(y1, t.max_y);
   rows.rows = 0;
-  if (x0 > x1 || y0 > y1) return true;
+  if (x0 > x1 || y0 > y1) return;
   rows.narrow = x1 - x0 < kNarrowColumns;
   // A narrow span starts at t's first column, or as far right as keeps it inside the tile.
   first_x = rows.narrow ? std::min(x0, tile_x0 + kTileSize - kNarrowColumns) : tile_x0;
   const int64_t px = int64_t(first_x) * kSubpixelScale + kSubpixelScale / 2;
   const int64_t py = int64_t(y0) * kSubpixelScale + kSubpixelScale / 2;
-  const int64_t ox = pattern.offset[0][0] * kSampleUnit, oy = pattern.offset[0][1] * kSampleUnit;
   for (int k = 0; k < 3; ++k) {
-    rows.edge[k] = int64_t(t.a[k]) * (px + ox) + int64_t(t.b[k]) * (py + oy) + t.c[k];
+    rows.edge[k] = int64_t(t.a[k]) * px + int64_t(t.b[k]) * py + t.c[k];
     rows.step_y[k] = int64_t(t.b[k]) * kSubpixelScale;
     rows.step_x[k] = t.a[k] * kSubpixelScale;
+    rows.a[k] = t.a[k];
+    rows.b[k] = t.b[k];
   }
   rows.columns = (~uint64_t(0) >> (63 - (x1 - first_x))) & (~uint64_t(0) << (x0 - first_x));
   rows.rows = y1 - y0 + 1;
+  rows.samples = pattern.count;
   rows.z_ref = t.z_ref;
   rows.dz_dy = t.dz_dy;
   rows.dz_dx = t.dz_dx;
-  rows.depth_offset = sample_depth_offset(t, pattern, 0);
   rows.y_offset = py - depth_reference_y(t);
   rows.x_offset = int32_t(px - depth_reference_x(t));
+}
+
+// t's part of the tile [x0, x1] × [y0, y1] as row spans, span(first_x, y, rows) for each: one
+// for a one-sample triangle; for MSAA, narrow ones of kNarrowColumns side by side, since the
+// kernel takes no wider ones with samples. False, with nothing visited: t's edges step too far
+// for the spans' 32-bit lanes.
+template <typename Span>
+bool row_spans(const TriangleSetup& t, int x0, int y0, int x1, int y1, const SamplePattern& pattern,
+               Span&& span) {
+  const int first = std::max(x0, t.min_x), last = std::min(x1, t.max_x);
+  const bool whole_rows = pattern.count == 1 && last - first >= kNarrowColumns;
+  const int columns = whole_rows ? kRowSpanColumns : kNarrowColumns;
+  for (int k = 0; k < 3; ++k)
+    if (!row_span_fits(t.a[k] * kSubpixelScale, t.a[k], t.b[k], columns, pattern)) return false;
+  const int step = pattern.count == 1 ? kTileSize : kNarrowColumns;
+  for (int column = first; column <= last; column += step) {
+    DepthRows rows;
+    int first_x;
+    row_span(t, x0, column, y0, std::min(last, column + step - 1), y1, pattern, rows, first_x);
+    if (rows.rows > 0) span(first_x, std::max(y0, t.min_y), rows);
+  }
   return true;
 }
 
 // One triangle of a tile's bin: through the masked path when it is alpha-tested (alpha is
-// fetched before any depth is written), by rows when it has one sample and row_span takes it,
-// else by the block walk.
+// fetched before any depth is written), by row spans where its edges fit their lanes, else by
+// the block walk.
 template <typename DepthTest, typename DepthSpan, typename DepthRowSpan>
 void rasterize_tile_triangle(uint32_t id, const TriangleSetup& t, int x0, int y0, int x1, int y1,
                              const SamplePattern& pattern, const ShadingData& alpha,
                              DepthTest&& depth_test, DepthSpan&& depth_span,
                              DepthRowSpan&& depth_row_span) {
-  if (pattern.count == 1 && !(t.flags & kAlphaTested)) {
-    DepthRows rows;
-    int first_x;
-    if (row_span(t, x0, y0, x1, y1, pattern, rows, first_x)) {
-      if (rows.rows > 0) depth_row_span(first_x, std::max(y0, t.min_y), rows);
-      return;
-    }
-  }
+  if (!(t.flags & kAlphaTested) && row_spans(t, x0, y0, x1, y1, pattern, depth_row_span)) return;
   if (t.flags & kAlphaTested) {
     rasterize_triangle(
         t, x0, y0, x1, y1, pattern, [&](int x, int y) { return alpha_passes(alpha, id, t, x, y); },
@@ -105,7 +116,7 @@ void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleS
             depth_min_block(block, depths + out.pixel(x_block, y), kTileSize);
           },
           [&](int x, int y, const DepthRows& rows) {
-            depth_min_rows(rows, depths + out.pixel(x, y), kTileSize);
+            depth_min_rows(rows, depths + out.pixel(x, y) * samples, kTileSize * samples);
           });
     return;
   }
@@ -124,8 +135,8 @@ void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleS
           depth_test_block(block, depths + i, ids + i, kTileSize, id);
         },
         [&](int x, int y, const DepthRows& rows) {
-          const size_t i = out.pixel(x, y);
-          depth_test_rows(rows, depths + i, ids + i, kTileSize, id);
+          const size_t i = out.pixel(x, y) * samples;
+          depth_test_rows(rows, depths + i, ids + i, kTileSize * samples, id);
         });
   }
 }

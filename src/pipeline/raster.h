@@ -28,8 +28,6 @@ struct NoSpan {};
 
 // The exact maths of coverage and depth, shared with the CUDA raster (core/hd.h), which evaluates
 // them per pixel where the walk below steps them; both give the same bits.
-constexpr int64_t kSampleUnit = kSubpixelScale / 16;  // pattern offsets are in 1/16 pixel
-
 // Window depth at the centre of pixel (x, y): the row's depth, then the step along the row.
 FACET_HD inline float depth_row(const TriangleSetup& t, int y) {
   return t.z_ref +

@@ -7,6 +7,7 @@
 #include <hwy/highway.h>
 
 #include <algorithm>
+#include <bit>
 
 HWY_BEFORE_NAMESPACE();
 namespace facet {
@@ -125,41 +126,92 @@ void DepthMinBlock(const DepthBlock& b, float* HWY_RESTRICT depths, size_t strid
   depth_block<false>(b, depths, nullptr, stride, 0);
 }
 
-// DepthRows' walk: one vector (or, on narrower targets, a few) per row of kColumns.
-template <bool kIds, int kColumns>
+// What each lane of a DepthRows vector of kLanes holds with kSamples samples: pixels side by
+// side, each with its samples in pattern order, so lane g of a row is pixel g / kSamples, sample
+// g % kSamples. With fewer lanes than samples a pixel spans kPhases vectors, and vector v holds
+// phase v % kPhases of its pixel.
+template <int kSamples, int kLanes>
+struct RowLanes {
+  static constexpr int kPhases = kSamples > kLanes ? kSamples / kLanes : 1;
+  static constexpr int kPixels = kLanes >= kSamples ? kLanes / kSamples : 1;  // per vector
+  alignas(64) int32_t pixel[kPhases * kLanes] = {};  // within the vector's pixels
+  alignas(64) int32_t x[kPhases * kLanes] = {};      // the sample's offset in subpixels
+  alignas(64) int32_t y[kPhases * kLanes] = {};
+  constexpr RowLanes() {
+    constexpr SamplePattern pattern = sample_pattern(kSamples);
+    for (int g = 0; g < kPhases * kLanes; ++g) {
+      pixel[g] = g / kSamples;
+      x[g] = int32_t(pattern.offset[g % kSamples][0] * kSampleUnit);
+      y[g] = int32_t(pattern.offset[g % kSamples][1] * kSampleUnit);
+    }
+  }
+};
+template <int kSamples, int kLanes>
+constexpr RowLanes<kSamples, kLanes> kRowLanes{};
+
+// DepthRows' walk over kColumns pixels of kSamples samples a row: the vectors from the first
+// taken column's to the last's, each lane's ramp (what it adds to the row's clamped edge value)
+// and depth slope made once per call.
+template <bool kIds, int kColumns, int kSamples>
 HWY_INLINE void depth_rows(const DepthRows& b, float* HWY_RESTRICT depths,
                            uint32_t* HWY_RESTRICT ids, size_t stride, uint32_t id) {
-  using RowTag = hn::CappedTag<float, kColumns>;
+  constexpr int kRowFloats = kColumns * kSamples;
+  using RowTag = hn::CappedTag<float, kRowFloats>;
   const RowTag df;
   const hn::RebindToSigned<RowTag> di;
   const hn::RebindToUnsigned<RowTag> du;
-  constexpr int kLanes = HWY_LANES(float) < kColumns ? int(HWY_LANES(float)) : kColumns;
-  constexpr int kVectors = kColumns / kLanes;
+  constexpr int kLanes = HWY_LANES(float) < kRowFloats ? int(HWY_LANES(float)) : kRowFloats;
+  using Lanes = RowLanes<kSamples, kLanes>;
+  constexpr const Lanes& lanes = kRowLanes<kSamples, kLanes>;
+  constexpr int kPhases = Lanes::kPhases, kPixels = Lanes::kPixels;
+  constexpr int kVectors = kRowFloats / kLanes;
+  if (b.columns == 0) return;
+  const int first_column = std::countr_zero(b.columns);
+  const int last_column = 63 - std::countl_zero(b.columns);
+  const int first_vector = first_column * kSamples / kLanes;
+  const int last_vector = ((last_column + 1) * kSamples - 1) / kLanes;
+
+  hn::Vec<decltype(di)> phase_ramp[3][kPhases], phase_x[kPhases];
+  hn::Vec<RowTag> phase_depth[kPhases];
+  hn::Vec<decltype(du)> phase_bit[kPhases];
+  for (int p = 0; p < kPhases; ++p) {
+    const auto pixel = hn::Load(di, lanes.pixel + p * kLanes);
+    const auto ox = hn::Load(di, lanes.x + p * kLanes), oy = hn::Load(di, lanes.y + p * kLanes);
+    for (int k = 0; k < 3; ++k)
+      phase_ramp[k][p] =
+          hn::Add(hn::Mul(pixel, hn::Set(di, b.step_x[k])),
+                  hn::Add(hn::Mul(hn::Set(di, b.a[k]), ox), hn::Mul(hn::Set(di, b.b[k]), oy)));
+    phase_x[p] = hn::ShiftLeft<8>(pixel);
+    // sample_depth_offset: dz_dx · ox + dz_dy · oy, each rounded.
+    phase_depth[p] = hn::Add(hn::Mul(hn::Set(df, b.dz_dx), hn::ConvertTo(df, ox)),
+                             hn::Mul(hn::Set(df, b.dz_dy), hn::ConvertTo(df, oy)));
+    phase_bit[p] = hn::Shl(hn::Set(du, 1u), hn::BitCast(du, pixel));
+  }
   hn::Vec<decltype(di)> ramp[3][kVectors];
   hn::Vec<RowTag> slope[kVectors];
   hn::Mask<RowTag> in_range[kVectors];
-  for (int v = 0; v < kVectors; ++v) {
-    const auto j = hn::Add(hn::Iota(di, 0), hn::Set(di, v * kLanes));
-    for (int k = 0; k < 3; ++k) ramp[k][v] = hn::Mul(j, hn::Set(di, b.step_x[k]));
-    slope[v] = hn::Mul(hn::Set(df, b.dz_dx),
-                       hn::ConvertTo(df, hn::Add(hn::Set(di, b.x_offset), hn::ShiftLeft<8>(j))));
-    in_range[v] = covered_lanes(df, uint32_t(b.columns >> (v * kLanes)), 0);
+  for (int v = first_vector; v <= last_vector; ++v) {
+    const int p = v % kPhases, first_pixel = v / kPhases * kPixels;
+    for (int k = 0; k < 3; ++k)
+      ramp[k][v] = hn::Add(hn::Set(di, first_pixel * b.step_x[k]), phase_ramp[k][p]);
+    slope[v] = hn::Mul(
+        hn::Set(df, b.dz_dx),
+        hn::ConvertTo(df, hn::Add(hn::Set(di, b.x_offset + 256 * first_pixel), phase_x[p])));
+    const auto taken = hn::And(hn::Set(du, uint32_t(b.columns >> first_pixel)), phase_bit[p]);
+    in_range[v] = hn::RebindMask(df, hn::Ne(taken, hn::Zero(du)));
   }
-  constexpr int64_t kClamp = int64_t(1) << 30;
   int64_t edge[3] = {b.edge[0], b.edge[1], b.edge[2]};
   for (int r = 0; r < b.rows; ++r) {
     hn::Vec<decltype(di)> e[3];
     for (int k = 0; k < 3; ++k)
-      e[k] = hn::Set(di, int32_t(std::min(kClamp, std::max(-kClamp, edge[k]))));
+      e[k] = hn::Set(di, int32_t(std::min(kRowSpanLimit, std::max(-kRowSpanLimit, edge[k]))));
     const auto z_row = hn::Set(df, b.z_ref + b.dz_dy * float(b.y_offset + int64_t(256) * r));
     float* row_depths = depths + r * stride;
-    for (int v = 0; v < kVectors; ++v) {
-      if (kVectors > 1 && (b.columns >> (v * kLanes) & ((uint64_t(1) << kLanes) - 1)) == 0)
-        continue;
+    for (int v = first_vector; v <= last_vector; ++v) {
       const auto any = hn::Or(hn::Or(hn::Add(e[0], ramp[0][v]), hn::Add(e[1], ramp[1][v])),
                               hn::Add(e[2], ramp[2][v]));
       const auto covered = hn::And(in_range[v], hn::RebindMask(df, hn::Gt(any, hn::Set(di, -1))));
-      const auto z = hn::Add(hn::Add(z_row, slope[v]), hn::Set(df, b.depth_offset));
+      const auto z = hn::Add(hn::Add(z_row, slope[v]), phase_depth[v % kPhases]);
       const auto d = hn::LoadU(df, row_depths + v * kLanes);
       const auto nearer = hn::And(covered, hn::Lt(z, d));
       hn::StoreU(hn::IfThenElse(nearer, z, d), df, row_depths + v * kLanes);
@@ -174,19 +226,31 @@ HWY_INLINE void depth_rows(const DepthRows& b, float* HWY_RESTRICT depths,
   }
 }
 
+// One sample: narrow or whole rows; more: narrow spans only (the raster cuts wider triangles
+// into them).
+template <bool kIds>
+HWY_INLINE void depth_rows_of(const DepthRows& b, float* HWY_RESTRICT depths,
+                              uint32_t* HWY_RESTRICT ids, size_t stride, uint32_t id) {
+  switch (b.samples) {
+    case 2:
+      return depth_rows<kIds, kNarrowColumns, 2>(b, depths, ids, stride, id);
+    case 4:
+      return depth_rows<kIds, kNarrowColumns, 4>(b, depths, ids, stride, id);
+    case 8:
+      return depth_rows<kIds, kNarrowColumns, 8>(b, depths, ids, stride, id);
+    default:
+      if (b.narrow) return depth_rows<kIds, kNarrowColumns, 1>(b, depths, ids, stride, id);
+      return depth_rows<kIds, kRowSpanColumns, 1>(b, depths, ids, stride, id);
+  }
+}
+
 void DepthTestRows(const DepthRows& b, float* HWY_RESTRICT depths, uint32_t* HWY_RESTRICT ids,
                    size_t stride, uint32_t id) {
-  if (b.narrow)
-    depth_rows<true, kNarrowColumns>(b, depths, ids, stride, id);
-  else
-    depth_rows<true, kRowSpanColumns>(b, depths, ids, stride, id);
+  depth_rows_of<true>(b, depths, ids, stride, id);
 }
 
 void DepthMinRows(const DepthRows& b, float* HWY_RESTRICT depths, size_t stride) {
-  if (b.narrow)
-    depth_rows<false, kNarrowColumns>(b, depths, nullptr, stride, 0);
-  else
-    depth_rows<false, kRowSpanColumns>(b, depths, nullptr, stride, 0);
+  depth_rows_of<false>(b, depths, nullptr, stride, 0);
 }
 
 }  // namespace HWY_NAMESPACE

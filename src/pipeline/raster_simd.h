@@ -7,8 +7,11 @@
 // the very expressions, in the very order, of the scalar raster path, so both give the same bits.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
+
+#include "pipeline/frame_data.h"
 
 namespace facet {
 
@@ -31,33 +34,52 @@ void depth_test_block(const DepthBlock& block, float* depths, uint32_t* ids, siz
 // Covered → depth = min(depth, z) — depth-only passes.
 void depth_min_block(const DepthBlock& block, float* depths, size_t stride);
 
-// The rows of a one-sample triangle within its tile, whole rows of the tile (kRowSpanColumns
-// pixels), or kNarrowColumns of them for a narrow triangle, in vectors of 32-bit lanes: a small
-// triangle costs a vector per row, where the block
-// walk would test every 8×8 block its box touches (four for a few pixels across a block corner).
-// Each row's edge values are exact in int64; the lanes add j·step_x (j < kRowSpanColumns) in 32
-// bits to the row's value clamped to ±2^30: with |step_x|·(kRowSpanColumns − 1) < 2^30 the sum
-// keeps the sign of the exact value, and no sum overflows. Steeper triangles (edges more than
-// 256 pixels tall) take the block walk. Depths are the scalar path's expressions, as in
-// DepthBlock.
+// The rows of a triangle within its tile, in vectors of 32-bit lanes, one lane per sample:
+// whole rows of the tile (kRowSpanColumns pixels) or kNarrowColumns of them for a narrow
+// triangle, so that a small triangle costs a vector or two per row where the block walk would
+// test every 8×8 block its box touches (four for a few pixels across a block corner). A row's
+// pixels lie `samples` floats apart, their samples side by side (TileSamples' layout).
+// Each row's edge values are exact in int64 at the pixel centres; a lane adds, in 32 bits, its
+// column's j·step_x and its sample's a·ox + b·oy to the row's value clamped to ±2^30. When
+// row_span_fits holds (what is added stays below 2^30 in size) the sum keeps the sign of the exact
+// value and never overflows; other triangles take the block walk. Depths are the scalar path's
+// expressions, as in DepthBlock.
 constexpr int kRowSpanColumns = 64;
-constexpr int32_t kRowSpanMaxStep = (int32_t(1) << 30) / kRowSpanColumns;
 // A narrow span's columns all lie within its first kNarrowColumns: its rows are read and
 // written kNarrowColumns at a time, one vector on AVX-512, whatever the tile column it starts at.
 constexpr int kNarrowColumns = 16;
+constexpr int64_t kRowSpanLimit = int64_t(1) << 30;
 struct DepthRows {
-  int64_t edge[3];    // biased edge values at the centre of pixel (column 0, row 0)
-  int64_t step_y[3];  // per row
-  int32_t step_x[3];  // per column: |step_x| < kRowSpanMaxStep
-  uint64_t columns;   // bit j: column j lies in the range the walk covers
-  bool narrow;        // columns only below kNarrowColumns
-  int rows;           // 1..kTileSize
+  int64_t edge[3];     // biased edge values at the centre of pixel (column 0, row 0)
+  int64_t step_y[3];   // per row
+  int32_t step_x[3];   // per column
+  int32_t a[3], b[3];  // per subpixel along x and y: sample s adds a·ox_s + b·oy_s
+  uint64_t columns;    // bit j: column j lies in the range the walk covers
+  bool narrow;         // columns only below kNarrowColumns
+  int rows;            // 1..kTileSize
+  int samples;         // 1, 2, 4 or 8: sample_pattern(samples)'s positions
   // Row r's depth is (z_ref + dz_dy · float(y_offset + 256·r)), depth_row's; pixel j adds
-  // dz_dx · float(x_offset + 256·j), then depth_offset.
-  float z_ref, dz_dy, dz_dx, depth_offset;
+  // dz_dx · float(x_offset + 256·j), then sample s its sample_depth_offset.
+  float z_ref, dz_dy, dz_dx;
   int64_t y_offset;
   int32_t x_offset;
 };
+
+// Whether an edge with these steps stays within the lanes' range over `columns` columns of
+// `pattern`'s samples: (columns − 1)·|step_x| + max_s |a·ox_s + b·oy_s| < kRowSpanLimit.
+inline bool row_span_fits(int32_t step_x, int32_t a, int32_t b, int columns,
+                          const SamplePattern& pattern) {
+  int64_t sample_reach = 0;
+  for (int s = 0; s < pattern.count; ++s) {
+    const int64_t offset = int64_t(a) * (pattern.offset[s][0] * kSampleUnit) +
+                           int64_t(b) * (pattern.offset[s][1] * kSampleUnit);
+    sample_reach = std::max(sample_reach, offset < 0 ? -offset : offset);
+  }
+  const int64_t step = step_x < 0 ? -int64_t(step_x) : int64_t(step_x);
+  return (columns - 1) * step + sample_reach < kRowSpanLimit;
+}
+
+// `stride`: floats from a row's first sample to the next row's.
 void depth_test_rows(const DepthRows& rows, float* depths, uint32_t* ids, size_t stride,
                      uint32_t id);
 void depth_min_rows(const DepthRows& rows, float* depths, size_t stride);
