@@ -140,8 +140,8 @@ __global__ void setup_kernel(SetupInputs in, size_t count, SourceTriangle* sourc
   const glm::vec4 clip[3] = {in.clip[source.v[0]], in.clip[source.v[1]], in.clip[source.v[2]]};
   bool kept;
   piece_count[t] =
-      uint32_t(setup_triangle(clip, source.mirrored, source.alpha_tested, uint32_t(t), in.params,
-                              slots + t * kMaxPieces, slot_attributes + t * kMaxPieces, kept));
+      uint32_t(setup_triangle(clip, source, uint32_t(t), in.params, slots + t * kMaxPieces,
+                              slot_attributes + t * kMaxPieces, kept));
   survived[t] = kept;
 }
 

@@ -107,9 +107,14 @@ struct TriangleAttributes {
   int64_t area2;                    // twice the area, subpixel² units, > 0
   float inv_w[3];
   glm::vec3 source_bary[3];
-  uint32_t source;   // index into the frame's SourceTriangle list
+  uint32_t source;  // index into the frame's SourceTriangle list
+  // The source triangle's material and vertices, copied so that shading a fragment takes one
+  // load here instead of a second, dependent one into the SourceTriangles (each a cache miss).
+  uint32_t material;
+  uint32_t vertex[3];
   bool back_facing;  // seen from behind (kept only with cull none/front)
 };
+static_assert(sizeof(TriangleAttributes) == 80, "what shading reads per triangle");
 
 // One tile's samples, as the raster writes them and shade and resolve read them: per sample the
 // id (index into TriangleSetup[]) of the nearest triangle and its depth, for the kTileSize ×

@@ -76,7 +76,6 @@ HWY_INLINE LaneTriangles lane_triangles(DF df, const ShadingData& d, const Trian
     };
     const TriangleSetup& t = triangles[id];
     const TriangleAttributes& a = d.attributes[id];
-    const SourceTriangle& source = d.sources[a.source];
     const int tile_pixel = lane_pixels[run_first];
     const int x = tile_pixel % kTileSize, y = tile_pixel / kTileSize;
     // E_k at the pixel centre, exactly as the raster has it.
@@ -91,7 +90,7 @@ HWY_INLINE LaneTriangles lane_triangles(DF df, const ShadingData& d, const Trian
       put(lt.edge_dy[k], float(t.b[k]) * kSubpixelScale);
       put(lt.inv_w[k], a.inv_w[k]);
       for (int c = 0; c < 3; ++c) put(lt.bw[k][c], a.source_bary[k][c] * a.inv_w[k]);
-      const VI v = hn::Set(di, int32_t(source.v[k]));
+      const VI v = hn::Set(di, int32_t(a.vertex[k]));
       lt.vertex[k] = whole ? v : hn::IfThenElse(hn::RebindMask(di, in_run), v, lt.vertex[k]);
     }
     put(lt.facing, a.back_facing ? -1.0f : 1.0f);

@@ -87,6 +87,8 @@ void rasterize_tile_triangle(uint32_t id, const TriangleSetup& t, int x0, int y0
   }
 }
 
+constexpr size_t kPrefetchAhead = 8;  // triangles: a few hundred nanoseconds of work ahead
+
 }  // namespace
 
 void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleSetup>& triangles,
@@ -120,7 +122,12 @@ void run_raster_tile(int tile, const TileBins& bins, const std::vector<TriangleS
           });
     return;
   }
-  for (uint32_t id : bins.triangles[tile]) {
+  const std::vector<uint32_t>& bin = bins.triangles[tile];
+  for (size_t i = 0; i < bin.size(); ++i) {
+    // A bin skips through the frame's triangles, so the hardware prefetcher does not see the
+    // next one coming; without this the first load of each triangle waits on memory.
+    if (i + kPrefetchAhead < bin.size()) __builtin_prefetch(&triangles[bin[i + kPrefetchAhead]]);
+    const uint32_t id = bin[i];
     rasterize_tile_triangle(
         id, triangles[id], tile_x0, tile_y0, tile_x1, tile_y1, pattern, alpha,
         [&](int x, int y, int s, float z) {

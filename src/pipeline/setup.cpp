@@ -25,8 +25,8 @@ SetupCounts setup_range(const VertexBuffer& vertices, const std::vector<SnappedV
     TriangleSetup pieces[kMaxPieces];
     TriangleAttributes attributes[kMaxPieces];
     bool survived;
-    const int n = setup_snapped_triangle(clip, corner, tri.mirrored, tri.alpha_tested, t, params,
-                                         pieces, attributes, survived);
+    const int n =
+        setup_snapped_triangle(clip, corner, tri, t, params, pieces, attributes, survived);
     for (int k = 0; k < n; ++k) put(pieces[k], attributes[k]);
     counts.after_cull += survived;
     counts.after_clip += n;

@@ -82,7 +82,7 @@ struct ScreenVertex {
 // Builds the TriangleSetup and TriangleAttributes of one snapped, non-degenerate, already oriented
 // (area2 > 0) piece. Returns false when it covers no pixel of the image.
 FACET_HD inline bool build_setup(const ScreenVertex v[3], int64_t area2, const SetupParams& view,
-                                 uint32_t source, bool back_facing, bool alpha_tested,
+                                 const SourceTriangle& triangle, uint32_t source, bool back_facing,
                                  TriangleSetup& out, TriangleAttributes& attributes) {
   int64_t min_x = std::min(v[0].x, std::min(v[1].x, v[2].x));
   int64_t max_x = std::max(v[0].x, std::max(v[1].x, v[2].x));
@@ -96,7 +96,7 @@ FACET_HD inline bool build_setup(const ScreenVertex v[3], int64_t area2, const S
   out.max_y = int(std::min<int64_t>(view.height - 1, floor_div(max_y, kSubpixelScale)));
   if (out.min_x > out.max_x || out.min_y > out.max_y) return false;
 
-  out.flags = alpha_tested ? kAlphaTested : 0;
+  out.flags = triangle.alpha_tested ? kAlphaTested : 0;
   int64_t exact_c[3];
   for (int k = 0; k < 3; ++k) {
     const ScreenVertex& from = v[(k + 1) % 3];
@@ -132,6 +132,8 @@ FACET_HD inline bool build_setup(const ScreenVertex v[3], int64_t area2, const S
     attributes.source_bary[k] = v[k].bary;
   }
   attributes.source = source;
+  attributes.material = triangle.material;
+  for (int k = 0; k < 3; ++k) attributes.vertex[k] = triangle.v[k];
   attributes.back_facing = back_facing;
   return true;
 }
@@ -223,12 +225,12 @@ FACET_HD inline SnappedVertex snap_vertex(const glm::vec4& c,
   return v;
 }
 
-// Sets up source triangle `source` with clip-space corners `clip`, snapped by snap_vertex into
-// `corner`: writes its pieces to out[0..n) and out_attributes[0..n) and returns n
+// Sets up `triangle`, source triangle `source`, with clip-space corners `clip`, snapped by
+// snap_vertex into `corner`: writes its pieces to out[0..n) and out_attributes[0..n) and returns n
 // (0..kMaxPieces); `survived` tells whether it passed culling (a piece may still cover no pixel
 // of the image).
 FACET_HD inline int setup_snapped_triangle(const glm::vec4 clip[3], const SnappedVertex corner[3],
-                                           bool mirrored, bool alpha_tested, uint32_t source,
+                                           const SourceTriangle& triangle, uint32_t source,
                                            const SetupParams& view, TriangleSetup* out,
                                            TriangleAttributes* out_attributes, bool& survived) {
   using namespace setup_detail;
@@ -244,7 +246,7 @@ FACET_HD inline int setup_snapped_triangle(const glm::vec4 clip[3], const Snappe
     int64_t area2 = (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[2].x - v[0].x) * (v[1].y - v[0].y);
     if (area2 == 0) return;  // degenerate: covers nothing
     // Counter-clockwise in NDC (y up) is a negative area with y down; mirroring flips it.
-    const bool front = (area2 < 0) != mirrored;
+    const bool front = (area2 < 0) != triangle.mirrored;
     if ((view.cull == CullMode::kBack && !front) || (view.cull == CullMode::kFront && front))
       return;
     if (area2 < 0) {
@@ -254,8 +256,7 @@ FACET_HD inline int setup_snapped_triangle(const glm::vec4 clip[3], const Snappe
       area2 = -area2;
     }
     survived = true;
-    if (build_setup(v, area2, view, source, !front, alpha_tested, out[pieces],
-                    out_attributes[pieces]))
+    if (build_setup(v, area2, view, triangle, source, !front, out[pieces], out_attributes[pieces]))
       ++pieces;
   };
   if ((any & kOutsideClipped) == 0) {
@@ -303,15 +304,15 @@ FACET_HD inline int setup_snapped_triangle(const glm::vec4 clip[3], const Snappe
 }
 
 // setup_snapped_triangle with the corners snapped here (the CUDA backend's setup).
-FACET_HD inline int setup_triangle(const glm::vec4 clip[3], bool mirrored, bool alpha_tested,
+FACET_HD inline int setup_triangle(const glm::vec4 clip[3], const SourceTriangle& triangle,
                                    uint32_t source, const SetupParams& view, TriangleSetup* out,
                                    TriangleAttributes* out_attributes, bool& survived) {
   const setup_detail::ClipPlanes planes(view);
   const SnappedVertex corner[3] = {snap_vertex(clip[0], planes, view),
                                    snap_vertex(clip[1], planes, view),
                                    snap_vertex(clip[2], planes, view)};
-  return setup_snapped_triangle(clip, corner, mirrored, alpha_tested, source, view, out,
-                                out_attributes, survived);
+  return setup_snapped_triangle(clip, corner, triangle, source, view, out, out_attributes,
+                                survived);
 }
 
 }  // namespace facet

@@ -99,7 +99,7 @@ struct SimdFragments {
 class SimdEligibility {
  public:
   explicit SimdEligibility(const ShadingData& d) : d_(d) {}
-  uint32_t material(uint32_t id) const { return d_.sources[d_.attributes[id].source].material; }
+  uint32_t material(uint32_t id) const { return d_.attributes[id].material; }
   bool operator()(uint32_t material) {
     if (material != last_material_) {
       last_material_ = material;
@@ -113,6 +113,21 @@ class SimdEligibility {
   uint32_t last_material_ = kNoTriangle;
   bool last_ = false;
 };
+
+// How far ahead, in pixels of a row, the tile's triangles are prefetched: a pixel's triangle
+// costs two cache misses (its TriangleAttributes for the material, its TriangleSetup for the
+// barycentrics) that nothing else would overlap, since pixels are taken in order.
+constexpr int kPrefetchPixels = 8;
+
+void prefetch_triangle(const ShadingData& d, const TriangleSetup* triangles, uint32_t id) {
+  if (id == kNoTriangle) return;
+  const char* attributes = reinterpret_cast<const char*>(&d.attributes[id]);
+  const char* setup = reinterpret_cast<const char*>(&triangles[id]);
+  __builtin_prefetch(attributes);
+  __builtin_prefetch(attributes + sizeof(TriangleAttributes) - 1);
+  __builtin_prefetch(setup);
+  __builtin_prefetch(setup + sizeof(TriangleSetup) - 1);
+}
 
 }  // namespace
 
@@ -144,6 +159,8 @@ void run_shade_tile(const ShadeInputs& in, int width, int height, const TileSamp
     for (int y = tile.y0; y < y1; ++y)
       for (int x = tile.x0; x < x1; ++x) {
         const size_t pixel = tile.pixel(x, y);
+        if (x + kPrefetchPixels < x1)
+          prefetch_triangle(d, triangles, tile.ids[pixel + kPrefetchPixels]);
         const uint32_t id = tile.ids[pixel];
         // Most pixels of a tile on a silhouette see nothing: the background, as
         // shade_visible_pixel would return it.
@@ -175,6 +192,13 @@ void run_shade_tile(const ShadeInputs& in, int width, int height, const TileSamp
       for (int x = tile.x0; x < x1; ++x) {
         const size_t pixel = tile.pixel(x, y);
         const uint32_t* ids = &tile.ids[pixel * tile.samples];
+        if (x + kPrefetchPixels < x1) {
+          // The first and last samples see a pixel's triangles but for the rare third.
+          const uint32_t* ahead = ids + kPrefetchPixels * tile.samples;
+          prefetch_triangle(d, triangles, ahead[0]);
+          if (ahead[tile.samples - 1] != ahead[0])
+            prefetch_triangle(d, triangles, ahead[tile.samples - 1]);
+        }
         auto add_slot = [&](uint32_t id, int count) {
           const int slot = slots++;
           weights[slot] = uint8_t(count);

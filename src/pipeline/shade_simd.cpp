@@ -58,6 +58,22 @@ HWY_INLINE V3 sample_diffuse_map(DF df, const ShadingData& d, const TextureView&
   return {hn::Load(df, r), hn::Load(df, g), hn::Load(df, b)};
 }
 
+// The vertex attributes that the fragments [first, end) will gather, asked for a vector ahead:
+// their vertices are scattered over arrays of megabytes, so each gather would otherwise wait on
+// memory. Runs of one triangle are asked once.
+HWY_INLINE void prefetch_vertices(const ShadingData& d, const uint32_t* ids, int first, int end) {
+  uint32_t previous = kNoTriangle;
+  for (int f = first; f < end; ++f) {
+    if (ids[f] == previous) continue;
+    previous = ids[f];
+    for (uint32_t v : d.attributes[ids[f]].vertex) {
+      __builtin_prefetch(&d.world[v]);
+      __builtin_prefetch(&d.normal[v]);
+      __builtin_prefetch(&d.uv[v]);
+    }
+  }
+}
+
 // shade_triangle_at (shade_pixel.h), a vector of fragments at a time.
 void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const ShadowMapView* maps,
                     int material_index, const uint16_t* pixels, const uint32_t* ids,
@@ -79,7 +95,9 @@ void ShadeFragments(const ShadingData& d, const TriangleSetup* triangles, const 
   alignas(64) uint16_t tail_pixels[kMaxLanes];
   alignas(64) uint32_t tail_ids[kMaxLanes];
   const hn::Rebind<uint16_t, DI> du16;
+  prefetch_vertices(d, ids, 0, std::min(count, lanes));
   for (int first = 0; first < count; first += lanes) {
+    prefetch_vertices(d, ids, std::min(count, first + lanes), std::min(count, first + 2 * lanes));
     // A last, partial vector repeats its last fragment.
     const uint16_t* lane_pixels = pixels + first;
     const uint32_t* lane_ids = ids + first;
