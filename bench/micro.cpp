@@ -144,9 +144,8 @@ void BM_RasterTile(benchmark::State& state) {
   std::vector<float> depth(ids.size());
   const TileSamples tile{0, 0, samples, ids.data(), depth.data()};
   SceneData scene;
-  const ShadingData alpha =
-      make_shading_data(scene, FrameLighting{}, t.in.vertices, t.in.sources, t.attributes, {},
-                        t.view, TextureFilter::kBilinear, 1);
+  const ShadingData alpha = make_shading_data(scene, FrameLighting{}, t.in.vertices, t.attributes,
+                                              {}, t.view, TextureFilter::kBilinear, 1);
   double area = 0;  // pixels covered, summed over triangles (overdraw included)
   for (const TriangleAttributes& a : t.attributes)
     area += double(a.area2) / 2.0 / double(kSubpixelScale) / double(kSubpixelScale);
@@ -309,9 +308,8 @@ void BM_ShadeTile(benchmark::State& state) {
   std::vector<TextureView> views;
   make_texture_views(scene.textures, views);
   const FrameLighting lighting{scene.lights, scene.ambient};
-  const ShadingData shading =
-      make_shading_data(scene, lighting, t.in.vertices, t.in.sources, t.attributes, views, t.view,
-                        TextureFilter::kBilinear, 1);
+  const ShadingData shading = make_shading_data(scene, lighting, t.in.vertices, t.attributes, views,
+                                                t.view, TextureFilter::kBilinear, 1);
   std::vector<uint32_t> ids(kTilePixels);
   std::vector<float> depth(kTilePixels);
   const TileSamples tile{0, 0, 1, ids.data(), depth.data()};

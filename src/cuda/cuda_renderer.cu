@@ -126,9 +126,9 @@ struct SetupInputs {
   SetupParams params;
 };
 
-__global__ void setup_kernel(SetupInputs in, size_t count, SourceTriangle* sources,
-                             TriangleSetup* slots, TriangleAttributes* slot_attributes,
-                             uint32_t* piece_count, uint32_t* survived) {
+__global__ void setup_kernel(SetupInputs in, size_t count, TriangleSetup* slots,
+                             TriangleAttributes* slot_attributes, uint32_t* piece_count,
+                             uint32_t* survived) {
   const size_t t = size_t(blockIdx.x) * blockDim.x + threadIdx.x;
   if (t >= count) return;
   SourceTriangle source;
@@ -136,7 +136,6 @@ __global__ void setup_kernel(SetupInputs in, size_t count, SourceTriangle* sourc
   source.material = in.triangle_material[t];
   source.mirrored = in.transforms[in.triangle_object[t]].mirrored;
   source.alpha_tested = in.materials[source.material].alpha_tested();
-  sources[t] = source;
   const glm::vec4 clip[3] = {in.clip[source.v[0]], in.clip[source.v[1]], in.clip[source.v[2]]};
   bool kept;
   piece_count[t] =
@@ -347,7 +346,6 @@ struct DeviceScene {
 struct PassBuffers {
   DeviceArray<glm::vec4> clip, tangent;
   DeviceArray<glm::vec3> world, normal;
-  DeviceArray<SourceTriangle> sources;
   DeviceArray<TriangleSetup> slots, setups;
   DeviceArray<TriangleAttributes> slot_attributes, attributes;
   DeviceArray<uint32_t> piece_count, piece_offset, survived, tile_count, tile_offset;
@@ -502,7 +500,6 @@ ShadingData CudaRenderer::Impl::shading_data(PassBuffers& pass, const FrameView&
   d.tangent = pass.tangent.data();
   d.uv = scene.uvs.data();
   d.color = scene.colors.size() ? scene.colors.data() : nullptr;
-  d.sources = pass.sources.data();
   d.attributes = pass.attributes.data();
   d.materials = scene.materials.data();
   d.textures = scene.textures.data();
@@ -534,7 +531,6 @@ size_t CudaRenderer::Impl::run_pass(const FrameView& view, PassBuffers& pass, Fr
   if (stats) stats->vertex_ms = elapsed_ms(t);
 
   t = Clock::now();
-  pass.sources.resize(nt);
   pass.slots.resize(nt * kMaxPieces);
   pass.slot_attributes.resize(nt * kMaxPieces);
   pass.piece_count.resize(nt);
@@ -547,8 +543,8 @@ size_t CudaRenderer::Impl::run_pass(const FrameView& view, PassBuffers& pass, Fr
         scene.transforms.data(), scene.materials.data(),         pass.clip.data(),
         setup_params(view)};
     setup_kernel<<<blocks_for(nt, kThreads), kThreads>>>(
-        in, nt, pass.sources.data(), pass.slots.data(), pass.slot_attributes.data(),
-        pass.piece_count.data(), pass.survived.data());
+        in, nt, pass.slots.data(), pass.slot_attributes.data(), pass.piece_count.data(),
+        pass.survived.data());
     check_launch("setup kernel");
     pass.pieces = scan(pass, pass.piece_count.data(), pass.piece_offset.data(), nt);
     pass.setups.resize(pass.pieces);

@@ -64,22 +64,22 @@ void run_aov_tile(const AovInputs& in, const TileSamples& tile, Framebuffer& out
         continue;
       }
       const TriangleAttributes& attributes = d.attributes[id];
-      const SourceTriangle& source = d.sources[attributes.source];
+      const uint32_t* vertex = attributes.vertex;
       const PixelBarycentrics pb = interpolate_pixel(in.triangles[id], attributes, gx, gy, false);
       if (!out.camera_depth.empty())
         out.camera_depth[o] =
-            glm::dot(interpolate_vertex(d.world, source, pb.b) - in.eye, in.forward);
+            glm::dot(interpolate_vertex(d.world, vertex, pb.b) - in.eye, in.forward);
       if (!out.normal.empty()) {
-        const glm::vec3 n = interpolate_vertex(d.normal, source, pb.b);
+        const glm::vec3 n = interpolate_vertex(d.normal, vertex, pb.b);
         const float length = glm::length(n);
         const glm::vec3 unit = length > 0.0f ? n / length : glm::vec3(0.0f);
         std::copy_n(&unit.x, 3, &out.normal[o * 3]);
       }
       if (!out.uv.empty()) {
-        const glm::vec2 uv = interpolate_vertex(d.uv, source, pb.b);
+        const glm::vec2 uv = interpolate_vertex(d.uv, vertex, pb.b);
         std::copy_n(&uv.x, 2, &out.uv[o * 2]);
       }
-      if (!out.material_id.empty()) out.material_id[o] = int32_t(source.material);
+      if (!out.material_id.empty()) out.material_id[o] = int32_t(attributes.material);
       if (!out.object_id.empty() || !out.triangle_id.empty()) {
         // The last object whose first triangle is at or before this one: objects with no
         // triangles in the frame start where the next one does, and are passed over.

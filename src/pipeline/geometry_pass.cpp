@@ -20,8 +20,8 @@ GeometryTimes run_geometry_pass(const SceneData& scene, const FrameLighting& lig
   since = Clock::now();
   run_bin(pass.triangles, pass.setup_chunks.ranges, view, threads, pass.bins);
   times.bin_ms = elapsed_ms(since);
-  pass.shading = make_shading_data(scene, lighting, pass.vertices, pass.sources, pass.attributes,
-                                   textures, view, filter, anisotropy);
+  pass.shading = make_shading_data(scene, lighting, pass.vertices, pass.attributes, textures, view,
+                                   filter, anisotropy);
   return times;
 }
 

@@ -68,15 +68,16 @@ FACET_HD inline PixelBarycentrics interpolate_pixel(const TriangleSetup& t,
   return out;
 }
 
+// b0·a[v0] + b1·a[v1] + b2·a[v2] over the triangle's vertices (TriangleAttributes::vertex).
 template <typename T>
-FACET_HD T interpolate_vertex(const T* attribute, const SourceTriangle& source, glm::vec3 b) {
-  return b.x * attribute[source.v[0]] + b.y * attribute[source.v[1]] + b.z * attribute[source.v[2]];
+FACET_HD T interpolate_vertex(const T* attribute, const uint32_t vertex[3], glm::vec3 b) {
+  return b.x * attribute[vertex[0]] + b.y * attribute[vertex[1]] + b.z * attribute[vertex[2]];
 }
 
 // ∂uv/∂x and ∂uv/∂y at the pixel, for texture LOD.
-FACET_HD inline UvGradient uv_gradient(const glm::vec2* uv, const SourceTriangle& source,
+FACET_HD inline UvGradient uv_gradient(const glm::vec2* uv, const uint32_t vertex[3],
                                        const PixelBarycentrics& pb) {
-  return {interpolate_vertex(uv, source, pb.db_dx), interpolate_vertex(uv, source, pb.db_dy)};
+  return {interpolate_vertex(uv, vertex, pb.db_dx), interpolate_vertex(uv, vertex, pb.db_dy)};
 }
 
 }  // namespace facet

@@ -25,7 +25,6 @@ ShadingData frame_shading_data(const FrameLighting& lighting, const FrameView& v
 
 ShadingData make_shading_data(const SceneData& scene, const FrameLighting& lighting,
                               const VertexBuffer& vertices,
-                              const std::vector<SourceTriangle>& sources,
                               const std::vector<TriangleAttributes>& attributes,
                               const std::vector<TextureView>& views, const FrameView& view,
                               TextureFilter filter, int anisotropy) {
@@ -36,7 +35,6 @@ ShadingData make_shading_data(const SceneData& scene, const FrameLighting& light
   d.uv = vertices.uv.data();
   d.color = vertices.color.empty() ? nullptr : vertices.color.data();
   d.vertex_count = vertices.uv.size();
-  d.sources = sources.data();
   d.attributes = attributes.data();
   d.materials = scene.materials.data();
   d.textures = views.data();

@@ -20,7 +20,6 @@ struct ShadingData {
   const glm::vec2* uv = nullptr;       // VertexBuffer::uv
   const glm::vec3* color = nullptr;    // VertexBuffer::color (null: none in the scene)
   size_t vertex_count = 0;
-  const SourceTriangle* sources = nullptr;
   const TriangleAttributes* attributes = nullptr;  // by TriangleSetup index
   const Material* materials = nullptr;
   const TextureView* textures = nullptr;
@@ -36,12 +35,12 @@ struct ShadingData {
 FACET_HD inline bool alpha_passes(const ShadingData& d, uint32_t id, const TriangleSetup& t, int x,
                                   int y) {
   const TriangleAttributes& attributes = d.attributes[id];
-  const SourceTriangle& source = d.sources[attributes.source];
+  const uint32_t* vertex = attributes.vertex;
   const bool lod = filter_uses_lod(d.filter);
   const PixelBarycentrics pb = interpolate_pixel(t, attributes, x, y, lod);
-  const glm::vec2 uv = interpolate_vertex(d.uv, source, pb.b);
-  const UvGradient gradient = lod ? uv_gradient(d.uv, source, pb) : UvGradient{};
-  return material_alpha(d.materials[source.material], d.textures, uv, gradient, d.filter,
+  const glm::vec2 uv = interpolate_vertex(d.uv, vertex, pb.b);
+  const UvGradient gradient = lod ? uv_gradient(d.uv, vertex, pb) : UvGradient{};
+  return material_alpha(d.materials[attributes.material], d.textures, uv, gradient, d.filter,
                         d.anisotropy) >= 0.5f;
 }
 
@@ -50,25 +49,25 @@ template <typename Visibility>
 FACET_HD glm::vec3 shade_triangle_at(const ShadingData& d, const TriangleSetup& t, uint32_t id,
                                      int x, int y, Visibility&& visibility) {
   const TriangleAttributes& attributes = d.attributes[id];
-  const SourceTriangle& source = d.sources[attributes.source];
+  const uint32_t* vertex = attributes.vertex;
   const bool lod = filter_uses_lod(d.filter);
   const PixelBarycentrics pb = interpolate_pixel(t, attributes, x, y, lod);
-  const glm::vec3 position = interpolate_vertex(d.world, source, pb.b);
-  const glm::vec3 normal = interpolate_vertex(d.normal, source, pb.b);
-  const glm::vec2 uv = interpolate_vertex(d.uv, source, pb.b);
-  const UvGradient gradient = lod ? uv_gradient(d.uv, source, pb) : UvGradient{};
+  const glm::vec3 position = interpolate_vertex(d.world, vertex, pb.b);
+  const glm::vec3 normal = interpolate_vertex(d.normal, vertex, pb.b);
+  const glm::vec2 uv = interpolate_vertex(d.uv, vertex, pb.b);
+  const UvGradient gradient = lod ? uv_gradient(d.uv, vertex, pb) : UvGradient{};
 
-  const Material& material = d.materials[source.material];
+  const Material& material = d.materials[attributes.material];
   SurfaceSample surface =
       evaluate_material(material, d.textures, uv, gradient, d.filter, d.anisotropy);
   surface.position = position;
-  if (d.color) surface.albedo *= interpolate_vertex(d.color, source, pb.b);
+  if (d.color) surface.albedo *= interpolate_vertex(d.color, vertex, pb.b);
   float length = glm::length(normal);
   surface.normal = length > 0.0f ? normal / length : glm::vec3(0.0f, 1.0f, 0.0f);
   if (material.map_normal >= 0) {
     glm::vec3 texel = glm::vec3(
         sample_texture(d.textures[material.map_normal], uv, gradient, d.filter, d.anisotropy));
-    surface.normal = perturb_normal(surface.normal, interpolate_vertex(d.tangent, source, pb.b),
+    surface.normal = perturb_normal(surface.normal, interpolate_vertex(d.tangent, vertex, pb.b),
                                     texel, material.bump_multiplier);
   }
   // A back face (kept by cull none or front) is lit from the side the viewer sees (SPEC §4).

@@ -117,7 +117,6 @@ ShadingData frame_shading_data(const FrameLighting& lighting, const FrameView& v
                                TextureFilter filter, int anisotropy);
 ShadingData make_shading_data(const SceneData& scene, const FrameLighting& lighting,
                               const VertexBuffer& vertices,
-                              const std::vector<SourceTriangle>& sources,
                               const std::vector<TriangleAttributes>& attributes,
                               const std::vector<TextureView>& views, const FrameView& view,
                               TextureFilter filter, int anisotropy);

@@ -109,7 +109,6 @@ void CheckInterpolation() {
       for (size_t lane = 0; lane < n; ++lane, ++fragments) {
         const uint32_t id = ids[lane];
         const TriangleAttributes& attributes = d.attributes[id];
-        const SourceTriangle& source = d.sources[attributes.source];
         const int x = x0 + pixels[lane] % kTileSize, y = y0 + pixels[lane] / kTileSize;
         const PixelBarycentrics expected =
             facet::interpolate_pixel(pass.triangles[id], attributes, x, y, true);
@@ -124,8 +123,8 @@ void CheckInterpolation() {
         }
         // At the lanes' own barycentrics, so that only the interpolation is compared.
         const glm::vec3 b(got[0][lane], got[1][lane], got[2][lane]);
-        const glm::vec3 expected_p = facet::interpolate_vertex(d.world, source, b);
-        const glm::vec2 expected_uv = facet::interpolate_vertex(d.uv, source, b);
+        const glm::vec3 expected_p = facet::interpolate_vertex(d.world, attributes.vertex, b);
+        const glm::vec2 expected_uv = facet::interpolate_vertex(d.uv, attributes.vertex, b);
         for (int c = 0; c < 3; ++c)
           ASSERT_LE(lane_error(p[c][lane], expected_p[c]), kLaneTolerance)
               << hwy::TargetName(HWY_TARGET);

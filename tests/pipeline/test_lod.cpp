@@ -26,7 +26,7 @@ UvGradient gradient_of(glm::vec2 uv_x, glm::vec2 uv_y, double w = 1.0) {
   std::vector<TriangleSetup> setups = scene.setup(&attributes);
   EXPECT_EQ(setups.size(), 1u);
   PixelBarycentrics pb = interpolate_pixel(setups[0], attributes[0], 10, 20);
-  return uv_gradient(scene.vertices.uv.data(), scene.triangles[0], pb);
+  return uv_gradient(scene.vertices.uv.data(), attributes[0].vertex, pb);
 }
 
 TextureView texture_of_size(int width, int height) {

@@ -72,7 +72,7 @@ Comparison compare_paths(const SceneData& scene, RenderOptions options, int msaa
           continue;
         }
         ++result.compared;
-        const Material& m = scene.materials[pass.sources[pass.attributes[seen].source].material];
+        const Material& m = scene.materials[pass.attributes[seen].material];
         result.simd += simd_shades(shading, m);
         double error = 0;
         for (int c = 0; c < 3; ++c)
