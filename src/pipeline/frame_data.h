@@ -45,7 +45,8 @@ struct VertexBuffer {
   std::vector<glm::vec4> clip;     // P · V · M · position
   std::vector<glm::vec3> world;    // M · position
   std::vector<glm::vec3> normal;   // inverse-transpose(M) · normal, normalised
-  std::vector<glm::vec4> tangent;  // M · tangent, normalised; w: handedness (flipped if mirrored)
+  std::vector<glm::vec4> tangent;  // M · tangent, normalised; w: handedness (flipped if mirrored);
+                                   // empty when no material has a normal map
   std::vector<glm::vec2> uv;
   // MeshGeometry::colors, white for meshes without; empty when no mesh of the scene has any.
   std::vector<glm::vec3> color;

@@ -67,10 +67,12 @@ void run_vertex(const SceneData& scene, const FrameView& view, int threads, Vert
   vertices.uv.resize(vertex_count);
   const bool colored = !view.depth_only && scene.has_vertex_colors();
   vertices.color.resize(colored ? vertex_count : 0);
+  // Only normal maps read tangents: without one they would be a third of the stage's traffic.
+  const bool tangents = !view.depth_only && scene.has_normal_maps();
+  vertices.tangent.resize(tangents ? vertex_count : 0);
   if (!view.depth_only) {
     vertices.world.resize(vertex_count);
     vertices.normal.resize(vertex_count);
-    vertices.tangent.resize(vertex_count);
   }
   triangles.resize(triangle_count);
 
@@ -99,12 +101,12 @@ void run_vertex(const SceneData& scene, const FrameView& view, int threads, Vert
             view.view_projection * (object.model * glm::vec4(mesh.positions[i], 1.0f));
         continue;
       }
-      const TransformedVertex out = transform_vertex(
-          transform, view.view_projection, mesh.positions[i], mesh.normals[i], mesh.tangents[i]);
+      const TransformedVertex out = transform_position_normal(transform, view.view_projection,
+                                                              mesh.positions[i], mesh.normals[i]);
       vertices.clip[v] = out.clip;
       vertices.world[v] = out.world;
       vertices.normal[v] = out.normal;
-      vertices.tangent[v] = out.tangent;
+      if (tangents) vertices.tangent[v] = transform_tangent(transform, mesh.tangents[i]);
     }
   });
 }

@@ -26,10 +26,10 @@ struct TransformedVertex {
   glm::vec4 tangent;
 };
 
-FACET_HD inline TransformedVertex transform_vertex(const ObjectTransform& o,
-                                                   const glm::mat4& view_projection,
-                                                   glm::vec3 position, glm::vec3 normal,
-                                                   glm::vec4 tangent) {
+// The position and normal of a vertex; its tangent is left alone (transform_tangent).
+FACET_HD inline TransformedVertex transform_position_normal(const ObjectTransform& o,
+                                                            const glm::mat4& view_projection,
+                                                            glm::vec3 position, glm::vec3 normal) {
   TransformedVertex v;
   const glm::vec4 world = o.model * glm::vec4(position, 1.0f);
   v.clip = view_projection * world;
@@ -37,11 +37,23 @@ FACET_HD inline TransformedVertex transform_vertex(const ObjectTransform& o,
   const glm::vec3 n = o.normal_matrix * normal;
   const float length = glm::length(n);
   v.normal = length > 0.0f ? n / length : n;
-  // A tangent is a direction in the surface, so it transforms by M itself; mirroring flips
-  // which side cross(N, T) falls on, hence the handedness.
+  return v;
+}
+
+// A tangent is a direction in the surface, so it transforms by M itself; mirroring flips which
+// side cross(N, T) falls on, hence the handedness.
+FACET_HD inline glm::vec4 transform_tangent(const ObjectTransform& o, glm::vec4 tangent) {
   const glm::vec3 t = o.linear * glm::vec3(tangent);
   const float t_length = glm::length(t);
-  v.tangent = glm::vec4(t_length > 0.0f ? t / t_length : t, o.mirrored ? -tangent.w : tangent.w);
+  return glm::vec4(t_length > 0.0f ? t / t_length : t, o.mirrored ? -tangent.w : tangent.w);
+}
+
+FACET_HD inline TransformedVertex transform_vertex(const ObjectTransform& o,
+                                                   const glm::mat4& view_projection,
+                                                   glm::vec3 position, glm::vec3 normal,
+                                                   glm::vec4 tangent) {
+  TransformedVertex v = transform_position_normal(o, view_projection, position, normal);
+  v.tangent = transform_tangent(o, tangent);
   return v;
 }
 

@@ -11,6 +11,12 @@ uint64_t SceneData::triangle_count() const {
   return count;
 }
 
+bool SceneData::has_normal_maps() const {
+  for (const Material& material : materials)
+    if (material.map_normal >= 0) return true;
+  return false;
+}
+
 bool SceneData::has_vertex_colors() const {
   for (const Object& object : objects)
     if (!object.geometry->colors.empty()) return true;

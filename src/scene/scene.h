@@ -111,6 +111,7 @@ class SceneData {
 
   uint64_t triangle_count() const;
   bool has_vertex_colors() const;  // some object's mesh has them
+  bool has_normal_maps() const;    // some material has one
   // World-space bounding box of every object.
   void world_bounds(glm::vec3& lo, glm::vec3& hi) const;
 };
