@@ -355,10 +355,14 @@ double median(std::vector<double> values) {
   return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
-int run_bench(const RenderFlags& f, int frames, int warmup) {
+int run_bench(const RenderFlags& f, int frames, int warmup, const std::vector<std::string>& aovs) {
   if (frames < 1) throw facet::InputError("--frames must be at least 1");
   if (warmup < 0) throw facet::InputError("--warmup must be 0 or more");
+  uint32_t aov_bits = 0;
+  for (const std::string& name : aovs)
+    aov_bits |= facet::aov_bit(facet::parse_enum<facet::Aov>(name, "--aov"));
   facet::Scene scene = load_scene(f);
+  scene.options().aovs |= aov_bits;
   facet::Renderer renderer;
   facet::Framebuffer frame;
   for (int i = 0; i < warmup; ++i) {
@@ -503,6 +507,10 @@ int main(int argc, char** argv) {
   add_render_flags(*bench, bench_flags);
   bench->add_option("--frames", frames, "frames to time")->capture_default_str();
   bench->add_option("--warmup", warmup, "frames rendered before timing")->capture_default_str();
+  std::vector<std::string> bench_aovs;
+  bench->add_option("--aov", bench_aovs,
+                    "also compute this output each frame, as render --aov would (repeatable; the "
+                    "shade stage's time includes it)");
 
   CLI::App* info = app.add_subcommand("info", "describe INPUT: counts, textures, bounds, warnings");
   add_render_flags(*info, info_flags);
@@ -545,7 +553,7 @@ int main(int argc, char** argv) {
       for (const std::string& flag : aov_flags) requests.push_back(parse_aov_flag(flag));
       return run_render(render_flags, requests, png_level, stats);
     }
-    if (bench->parsed()) return run_bench(bench_flags, frames, warmup);
+    if (bench->parsed()) return run_bench(bench_flags, frames, warmup, bench_aovs);
     if (view_app->parsed()) return run_view(view_flags, view);
     if (info->parsed()) return run_info(info_flags);
     fmt::print(stderr, "{}", app.help());

@@ -39,7 +39,22 @@ OutputSpan output_span(int begin, int end, int ssaa) {
   return {first, std::max(first, last)};
 }
 
+// The outputs of output pixel o where it sees no triangle.
+void put_nothing(size_t o, Framebuffer& out) {
+  if (!out.camera_depth.empty()) out.camera_depth[o] = INFINITY;
+  if (!out.normal.empty()) std::fill_n(&out.normal[o * 3], 3, 0.0f);
+  if (!out.uv.empty()) std::fill_n(&out.uv[o * 2], 2, 0.0f);
+  if (!out.object_id.empty()) out.object_id[o] = -1;
+  if (!out.material_id.empty()) out.material_id[o] = -1;
+  if (!out.triangle_id.empty()) out.triangle_id[o] = -1;
+}
+
 }  // namespace
+
+void fill_aov_background(const PixelRect& rect, Framebuffer& out) {
+  for (int y = rect.y0; y < rect.y1; ++y)
+    for (int x = rect.x0; x < rect.x1; ++x) put_nothing(size_t(y) * out.width + x, out);
+}
 
 void run_aov_tile(const AovInputs& in, const TileSamples& tile, Framebuffer& out) {
   const ShadingData& d = *in.data;
@@ -55,12 +70,7 @@ void run_aov_tile(const AovInputs& in, const TileSamples& tile, Framebuffer& out
       const size_t o = size_t(oy) * out.width + ox;
       const uint32_t id = tile.ids[tile.pixel(gx, gy) * tile.samples + sample];
       if (id == kNoTriangle) {
-        if (!out.camera_depth.empty()) out.camera_depth[o] = INFINITY;
-        if (!out.normal.empty()) std::fill_n(&out.normal[o * 3], 3, 0.0f);
-        if (!out.uv.empty()) std::fill_n(&out.uv[o * 2], 2, 0.0f);
-        if (!out.object_id.empty()) out.object_id[o] = -1;
-        if (!out.material_id.empty()) out.material_id[o] = -1;
-        if (!out.triangle_id.empty()) out.triangle_id[o] = -1;
+        put_nothing(o, out);
         continue;
       }
       const TriangleAttributes& attributes = d.attributes[id];

@@ -186,12 +186,11 @@ void FrameRenderer::draw_tiles(const FramePlan& plan, const ShadowSource& shadow
                          std::min(samples.x0 + kTileSize, view.width) / ssaa,
                          std::min(samples.y0 + kTileSize, view.height) / ssaa};
     Clock::time_point since = Clock::now();
-    // Binning is conservative, so a tile with an empty bin holds only background (whose
-    // surface outputs the AOV stage writes from the cleared tile). The seed method, the
-    // baseline that knows no bins, tests every pixel of every tile all the same.
-    if (bins.triangles[tile].empty() && resolve_in_tile && !surface_outputs &&
-        method_ == RasterMethod::kBinned) {
+    // Binning is conservative, so a tile with an empty bin holds only background. The seed
+    // method, the baseline that knows no bins, tests every pixel of every tile all the same.
+    if (bins.triangles[tile].empty() && resolve_in_tile && method_ == RasterMethod::kBinned) {
       fill_background(background, rect, out);
+      if (surface_outputs) fill_aov_background(rect, out);
       add_since(scratch.resolve_ns, since);
       return;
     }

@@ -144,6 +144,12 @@ struct ShadeInputs {
 float cpu_shadow_visibility(const ShadowSource& source, int light, glm::vec3 p, glm::vec3 n);
 void run_shade_tile(const ShadeInputs& in, int width, int height, const TileSamples& tile,
                     glm::vec3* linear);
+
+// A rectangle of output pixels.
+struct PixelRect {
+  int x0, y0, x1, y1;  // [x0, x1) × [y0, y1)
+};
+
 // aov.cpp: the outputs of Aov other than colour, linear and window depth, for the output pixels
 // whose sample-grid pixel at the centre lies in `tile` (a pixel of a grid of ssaa × ssaa
 // samples has one in exactly one tile): from the triangle its sample nearest the centre holds.
@@ -155,13 +161,13 @@ struct AovInputs {
   int ssaa;
 };
 void run_aov_tile(const AovInputs& in, const TileSamples& tile, Framebuffer& out);
+// What run_aov_tile writes where no triangle is, for the output pixels of `rect`: the outputs of
+// a tile no triangle touches.
+void fill_aov_background(const PixelRect& rect, Framebuffer& out);
 
 // resolve.cpp: averages ssaa×ssaa blocks, applies exposure and sRGB, and writes the nearest
 // covered depth per output pixel, for the output pixels in `rect` of a framebuffer that
 // prepare_framebuffer sized (its image size, and the outputs options.aovs asks for).
-struct PixelRect {
-  int x0, y0, x1, y1;  // [x0, x1) × [y0, y1)
-};
 void prepare_framebuffer(const RenderOptions& options, Framebuffer& out);
 // What the resolve writes for an output pixel all of whose samples are background, and the
 // fill of a rectangle (at most kTileSize wide) with it: the resolve of a tile no triangle
