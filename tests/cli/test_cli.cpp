@@ -698,6 +698,19 @@ TEST_F(CliTest, BenchPrintsOneJsonObject) {
   EXPECT_TRUE(listing().empty());
 }
 
+TEST_F(CliTest, BenchTimesFramesWithOutputsAndRefusesUnknownOnes) {
+  const std::vector<std::string> args = {"bench",  "demo",  "--frames", "1",     "--size",
+                                         "160x90", "--aov", "depth",    "--aov", "object_id"};
+  RunResult r = run(args);
+  ASSERT_EQ(r.exit_code, 0) << describe(args, r);
+  ASSERT_TRUE(nlohmann::json::parse(r.out, nullptr, false).is_object()) << r.out;
+  RunResult bad =
+      expect_input_error({"bench", "demo", "--frames", "1", "--aov", "masks"}, "error: ");
+  EXPECT_NE(bad.err.find("--aov"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("masks"), std::string::npos) << bad.err;
+  EXPECT_TRUE(listing().empty());
+}
+
 TEST_F(CliTest, BenchRejectsZeroFrames) {
   expect_input_error({"bench", "demo", "--frames", "0", "--size", "8x8"}, "error: ");
 }
