@@ -57,7 +57,8 @@ bool row_spans(const TriangleSetup& t, int x0, int y0, int x1, int y1, const Sam
   const bool whole_rows = pattern.count == 1 && last - first >= kNarrowColumns;
   const int columns = whole_rows ? kRowSpanColumns : kNarrowColumns;
   for (int k = 0; k < 3; ++k)
-    if (!row_span_fits(t.a[k] * kSubpixelScale, t.a[k], t.b[k], columns, pattern)) return false;
+    if (!row_span_fits(int64_t(t.a[k]) * kSubpixelScale, t.a[k], t.b[k], columns, pattern))
+      return false;
   const int step = pattern.count == 1 ? kTileSize : kNarrowColumns;
   for (int column = first; column <= last; column += step) {
     DepthRows rows;

@@ -67,7 +67,7 @@ struct DepthRows {
 
 // Whether an edge with these steps stays within the lanes' range over `columns` columns of
 // `pattern`'s samples: (columns − 1)·|step_x| + max_s |a·ox_s + b·oy_s| < kRowSpanLimit.
-inline bool row_span_fits(int32_t step_x, int32_t a, int32_t b, int columns,
+inline bool row_span_fits(int64_t step_x, int32_t a, int32_t b, int columns,
                           const SamplePattern& pattern) {
   int64_t sample_reach = 0;
   for (int s = 0; s < pattern.count; ++s) {
@@ -75,7 +75,7 @@ inline bool row_span_fits(int32_t step_x, int32_t a, int32_t b, int columns,
                            int64_t(b) * (pattern.offset[s][1] * kSampleUnit);
     sample_reach = std::max(sample_reach, offset < 0 ? -offset : offset);
   }
-  const int64_t step = step_x < 0 ? -int64_t(step_x) : int64_t(step_x);
+  const int64_t step = step_x < 0 ? -step_x : step_x;
   return (columns - 1) * step + sample_reach < kRowSpanLimit;
 }
 
